@@ -198,11 +198,6 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
     return texts;
   };
   const auto engines = parse("sweep.engines", s.engines, "run.engine");
-#ifndef CLOGSIM_HAVE_EDMD
-  if (std::find(engines.begin(), engines.end(), "edmd") != engines.end())
-    throw SettingsError("sweep.engines = '" + s.engines +
-                        "': this clogsim was built without the edmd engine");
-#endif
   std::vector<double> rs, chis;
   for (const auto& t : parse("sweep.size_ratios", s.size_ratios, "experiment.size_ratio"))
     rs.push_back(std::stod(t));

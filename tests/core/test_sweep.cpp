@@ -200,9 +200,6 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
   expect_refused(sweep(""), "--shard '4/3' is not K/N", {"--shard", "4/3"});
   expect_refused(sweep(""), "--shard '2' is not K/N", {"--shard", "2"});
   expect_refused(sweep(""), "--jobs 0 is outside", {"--jobs", "0"});
-#ifndef CLOGSIM_HAVE_EDMD
-  expect_refused(sweep("engines = edmd\n"), "built without the edmd engine");
-#endif
   EXPECT_NE(refusal({"/nonexistent/sweep.ini", "--out", "x"}).find("cannot read sweep config"),
             std::string::npos);
   EXPECT_NE(refusal({"--merge", "/nonexistent"}).find("no sweep.ini there"), std::string::npos);
@@ -218,6 +215,34 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
       << e;
   fs::remove_all(dir);
   fs::remove_all(scratch("bad"));
+}
+
+// The event-driven engine runs in sweeps too (a guard once refused it), with the same seeds as
+// Box2D's realizations: realization i of both engines is one paired realization.
+TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
+  const fs::path dir = scratch("edmd");
+  const fs::path ini =
+      write(dir / "tiny.ini",
+            "[run]\nduration = 0.3\n[experiment]\nn_disks = 20\nsettle_time = 0.3\n"
+            "[sweep]\nengines = box2d, edmd\nsize_ratios = 0.4\nmixing_ratios = 0\n"
+            "realizations = 2\nbase_seed = 7\n");
+  const fs::path log = dir / "log.txt";
+  ASSERT_EQ(run({"sweep", ini, "--out", dir / "out", "--jobs", "2"}, log), 0) << slurp(log);
+  const std::string csv = deterministic_part(dir / "out" / "results.csv");
+  for (int i = 0; i < 2; ++i) {
+    const std::string b2 = "box2d,0.4,0," + std::to_string(i) + ",";
+    const std::string ed = "edmd,0.4,0," + std::to_string(i) + ",";
+    const auto pb = csv.find(b2), pe = csv.find(ed);
+    ASSERT_NE(pb, std::string::npos) << csv;
+    ASSERT_NE(pe, std::string::npos) << csv;
+    const auto seed = [&](std::size_t at, std::size_t skip) {
+      return csv.substr(at + skip, csv.find(',', at + skip) - at - skip);
+    };
+    EXPECT_EQ(seed(pb, b2.size()), seed(pe, ed.size())) << csv;
+  }
+  const std::string summary = slurp(dir / "out" / "runs" / "edmd_r0.4_chi0_0" / "summary.json");
+  EXPECT_NE(summary.find("\"engine\": \"edmd\""), std::string::npos) << summary;
+  fs::remove_all(dir);
 }
 
 TEST(Sweep, MergeRefusesMixedConfigsAndListsMissingRealizations) {
