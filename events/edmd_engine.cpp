@@ -917,6 +917,10 @@ void EdmdEngine::try_sleep(int i) {
   boost::container::small_vector<int, 64> group{i};  // (no allocation up to 64 disks)
   mark_[i] = stamp_;
   for (std::size_t k = 0; k < group.size(); ++k) {
+    // Once i's own neighbours are in, i can be tested: it is supported by exactly the members it
+    // touches, all of which are in (the ones further out only matter to them), and the pruning
+    // below would test it first. So an unsupported i fails here, before the group is built.
+    if (k == 1 && !supported(i)) return;
     const Disk& d = disks_[group[k]];
     const Vec2 p = position_at(d, time_);
     for_neighbour_disks(d.cell, [&](int j) {
