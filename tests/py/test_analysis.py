@@ -10,6 +10,7 @@ With CLOGSIM_TEST_BINARY set to a clogsim binary, the commands are also run thro
 import csv
 import json
 import math
+import shutil
 import os
 import subprocess
 import sys
@@ -347,6 +348,32 @@ class ThroughTheBinaryTest(unittest.TestCase):
                              text=True, env=env, timeout=120)
         self.assertEqual(res.returncode, 2)
         self.assertIn("no such folder", res.stderr)
+
+    def test_crosscheck_runs_both_real_engines(self):
+        # End to end on the real binary and engines (a tiny silo: 30 disks, 1 s): the sweep
+        # must accept the event-driven engine, and the report must compare the two engines.
+        binary = os.environ["CLOGSIM_TEST_BINARY"]
+        env = dict(os.environ, CLOGSIM_PY_DIR=PY)
+        out = tempfile.mkdtemp(prefix="clogsim_xc_real_")
+        try:
+            res = subprocess.run(
+                [binary, "crosscheck", "--r", "0.4", "--chi", "0", "--realizations", "2",
+                 "--out", out, "--jobs", "2", "--set", "run.duration=1",
+                 "--set", "experiment.n_disks=30", "--set", "experiment.settle_time=0.5"],
+                capture_output=True, text=True, env=env, timeout=600)
+            self.assertEqual(res.returncode, 0, res.stdout + res.stderr)
+            with open(os.path.join(out, "results.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(sorted((r["engine"], r["realization"]) for r in rows),
+                             [("box2d", "0"), ("box2d", "1"), ("edmd", "0"), ("edmd", "1")])
+            seeds = {(r["engine"], r["realization"]): r["seed"] for r in rows}
+            self.assertEqual(seeds[("box2d", "0")], seeds[("edmd", "0")])
+            with open(os.path.join(out, "crosscheck.md")) as f:
+                report = f.read()
+            self.assertIn("| 0.4 | 0 | 2 / 2 |", report)
+            self.assertRegex(report, r"r = 0\.4, chi = 0: \*\*(agree|differ)\*\*")
+        finally:
+            shutil.rmtree(out, ignore_errors=True)
 
 
 if __name__ == "__main__":
