@@ -914,7 +914,7 @@ void EdmdEngine::try_sleep(int i) {
         std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
     return;
   ++stamp_;
-  boost::container::small_vector<int, 64> group{i};  // (no allocation up to 64 disks)
+  boost::container::small_vector<int, 256> group{i};  // (no allocation up to 256 disks)
   mark_[i] = stamp_;
   for (std::size_t k = 0; k < group.size(); ++k) {
     // Once i's own neighbours are in, i can be tested: it is supported by exactly the members it
@@ -936,7 +936,7 @@ void EdmdEngine::try_sleep(int i) {
   // Iterated removal of the unsupported members. Support only shrinks as members leave, so what
   // remains does not depend on the order: each member is tested once, and again only when a
   // member touching it has left.
-  boost::container::small_vector<int, 64> untested(group.rbegin(), group.rend());
+  boost::container::small_vector<int, 256> untested(group.rbegin(), group.rend());
   while (!untested.empty()) {
     const int j = untested.back();
     untested.pop_back();
@@ -948,7 +948,7 @@ void EdmdEngine::try_sleep(int i) {
     for (int k : group)
       if (mark_[k] == stamp_ && touching(d, p, disks_[k])) untested.push_back(k);
   }
-  boost::container::small_vector<int, 64> members;
+  boost::container::small_vector<int, 256> members;
   for (int j : group)
     if (mark_[j] == stamp_) members.push_back(j);
   for (int j : members) {

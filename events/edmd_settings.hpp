@@ -58,8 +58,11 @@ struct EdmdSettings {
   /// [s] Crash barrier: collisions of one disk closer than this count as "the same instant".
   double instant_time = 1e-12;
 
-  /// Largest number of slow disks that fall asleep together (group sleeping, edmd_engine.cpp).
-  int sleep_group = 64;
+  /// Largest number of slow disks that fall asleep together (group sleeping, edmd_engine.cpp):
+  /// a bound on the cost of one attempt. The default exceeds the paper's 250 disks, so that a
+  /// slow pile can fall asleep as a whole (measured with 64 and tc = 1e-6: a slow awake pile
+  /// larger than the cap failed ~4e4 group attempts per wall second, cut off from its supports).
+  int sleep_group = 256;
 
   /// [1] Cell side = cell_factor * the largest disk diameter (>= 1).
   double cell_factor = 1.0;
