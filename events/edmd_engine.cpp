@@ -52,7 +52,9 @@
 //    of awake clusters (simultaneous multi-contact impacts). Not against immovable bodies: there
 //    collapse needs gravity (handled by the lift and sleeping), and a rattler caged by sleepers
 //    would bounce elastically forever (measured: it did). Measured: tc = 1e-5 s makes a dense
-//    pile elastic (its collisions are ~1e-6 s apart) and floods the queue; 1e-7 s is the default.
+//    pile elastic (its collisions are ~1e-6 s apart) and floods the queue; 1e-7 s is the default;
+//    tc = 0 locks the deposit's first landing into a cycle (a disk in the pocket of two awake disks
+//    hitting them alternately at one instant: 3.8e10 events per simulated second).
 //    edmd.tc_speed (default 0: off) restricts it to collisions whose normal approach speed is
 //    below tc_speed (an elastic speed threshold combined with tc, as in DynamO).
 //  * LIFT (edmd.lift_speed): a disk at rest on an immovable body (wall, corner, sleeper) and
