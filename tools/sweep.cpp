@@ -19,6 +19,7 @@
 #include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -403,23 +404,32 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
   }
 }
 
-SweepProgress::SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run)
+SweepProgress::SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run,
+                             const fs::path& dir, double log_every)
     : total_(total),
       done_(already_done),
       to_run_(to_run),
+      dir_(dir),
+      log_every_(log_every),
       tty_(isatty(STDERR_FILENO)),
-      start_(now_seconds()) {
+      start_(now_seconds()),
+      last_log_(start_) {
   std::fprintf(stderr, "clogsim sweep: %zu realizations, %zu already done, %zu to run\n", total_,
                done_, to_run_);
 }
 
-void SweepProgress::finished(const SweepItem& item, int status, const fs::path& dir) {
+void SweepProgress::started(const SweepItem& item) {
+  running_.insert(item.name);
+}
+
+void SweepProgress::finished(const SweepItem& item, int status) {
+  running_.erase(item.name);
   std::string what;
   if (status == 0) {
     ++done_;
     ++ran_;
     try {
-      const auto s = nlohmann::json::parse(slurp(dir / "runs" / item.name / "summary.json"));
+      const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / item.name / "summary.json"));
       char buf[128];
       std::snprintf(buf, sizeof buf, "Q=%.4f /s  arches=%ld  wall=%.1f s", s["Q"].get<double>(),
                     s["arches_removed"].get<long>(), s["wall_seconds"].get<double>());
@@ -438,14 +448,39 @@ void SweepProgress::finished(const SweepItem& item, int status, const fs::path& 
                item.name.c_str(), what.c_str());
 }
 
-void SweepProgress::redraw(std::size_t running) {
-  if (!tty_) return;
+void SweepProgress::redraw() {
   const double elapsed = now_seconds() - start_;
+  if (!tty_) {
+    if (log_every_ > 0.0 && now_seconds() - last_log_ >= log_every_) log_running();
+    return;
+  }
   const std::size_t left = to_run_ - ran_ - failed_;
   char eta[32] = "?";
   if (ran_ > 0) std::snprintf(eta, sizeof eta, "%.0f s", elapsed * double(left) / double(ran_));
   std::fprintf(stderr, "\r\033[Ksweep: %zu/%zu done  %zu running  %zu failed  %.0f s  ETA %s",
-               done_, total_, running, failed_, elapsed, eta);
+               done_, total_, running_.size(), failed_, elapsed, eta);
+  std::fflush(stderr);
+}
+
+// One line for logs: what is done, and how far each running realization has got (its
+// summary.json, rewritten every simulated second of the discharge).
+void SweepProgress::log_running() {
+  last_log_ = now_seconds();
+  std::string line;
+  for (const auto& name : running_) {
+    std::string at = "starting or settling";  // no summary before the first second of discharge
+    try {
+      const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / name / "summary.json"));
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "t = %.0f s, %ld exits", s["duration"].get<double>(),
+                    s["exits_original"].get<long>() + s["exits_added"].get<long>());
+      at = buf;
+    } catch (const std::exception&) {
+    }
+    line += (line.empty() ? "" : "; ") + name + " (" + at + ")";
+  }
+  std::fprintf(stderr, "clogsim sweep: %zu/%zu done, %zu failed, %.0f s elapsed; running: %s\n",
+               done_, total_, failed_, last_log_ - start_, line.empty() ? "none" : line.c_str());
   std::fflush(stderr);
 }
 
@@ -489,12 +524,13 @@ std::vector<std::size_t> pending_items(const SweepPlan& plan, const fs::path& di
 namespace {
 
 /// The local scheduler: up to `jobs` child processes at once.
-int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_k, int shard_n) {
+int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_k, int shard_n,
+                double log_every) {
   claim_sweep_dir(plan, dir);
   std::size_t slice = 0;
   const auto todo = pending_items(plan, dir, shard_k, shard_n, &slice);
   SweepSignals signals;
-  SweepProgress progress(slice, slice - todo.size(), todo.size());
+  SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, bad = 0;
   bool forwarded = false;
@@ -512,6 +548,7 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
         std::fflush(nullptr);
         _exit(code);
       }
+      progress.started(item);
       running[pid] = todo[next++];
     }
     bool reaped = false;
@@ -523,7 +560,7 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
       }
       const int status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
       if (status != 0) ++bad;
-      progress.finished(plan.items()[it->second], status, dir);
+      progress.finished(plan.items()[it->second], status);
       it = running.erase(it);
       reaped = true;
     }
@@ -532,7 +569,7 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
       forwarded = true;
     }
     if (!reaped) {
-      progress.redraw(running.size());
+      progress.redraw();
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
@@ -612,7 +649,10 @@ int sweep_command(const std::vector<std::string>& args) {
       "i mod N = K - 1; K from 1 to N (Slurm array task ids 1..N, GNU parallel {#}).\n"
       "Shards write no results.csv: merge them")(
       "merge", po::value<std::string>(), "DIR: rebuild DIR/results.csv from all run folders")(
-      "mpi", "use MPI even if the launcher is not recognised (built with CLOGSIM_MPI)");
+      "mpi", "use MPI even if the launcher is not recognised (built with CLOGSIM_MPI)")(
+      "log-every", po::value<double>()->default_value(600.0),
+      "off a terminal, print every this many seconds how far each running realization has\n"
+      "got (simulated time, exits); 0: never");
   po::options_description hidden;
   hidden.add_options()("config", po::value<std::string>(), "sweep config");
   po::options_description all;
@@ -654,13 +694,17 @@ int sweep_command(const std::vector<std::string>& args) {
     if (!ok || shard_n < 1 || shard_k < 1 || shard_k > shard_n)
       throw SettingsError("--shard '" + s + "' is not K/N with 1 <= K <= N (K counts from 1)");
   }
+  const double log_every = vm["log-every"].as<double>();
+  if (!(log_every >= 0.0) || !std::isfinite(log_every))
+    throw SettingsError("--log-every " + std::to_string(log_every) +
+                        " must be a finite number of seconds >= 0");
   const fs::path config = vm["config"].as<std::string>(), dir = vm["out"].as<std::string>();
   const int world = mpi_world_size_from_env();
   if (vm.count("mpi") || world > 1) {
 #ifdef CLOGSIM_WITH_MPI
     if (!vm["jobs"].defaulted())
       throw SettingsError("--jobs has no meaning under MPI: each rank runs one realization");
-    return sweep_mpi(config, dir, shard_k, shard_n);
+    return sweep_mpi(config, dir, shard_k, shard_n, log_every);
 #else
     throw SettingsError("this clogsim was built without MPI (cmake -DCLOGSIM_MPI=ON): under " +
                         std::to_string(world) +
@@ -668,7 +712,7 @@ int sweep_command(const std::vector<std::string>& args) {
 #endif
   }
   const auto plan = SweepPlan::load(config);
-  return sweep_local(*plan, dir, jobs, shard_k, shard_n);
+  return sweep_local(*plan, dir, jobs, shard_k, shard_n, log_every);
 }
 
 }  // namespace clogsim

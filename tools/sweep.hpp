@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -98,15 +99,24 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const std::file
 /// otherwise).
 class SweepProgress {
  public:
-  SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run);
-  void finished(const SweepItem& item, int status, const std::filesystem::path& dir);
-  void redraw(std::size_t running);
+  /// `log_every` [s]: off a terminal (logs, batch jobs), also print a line every this many
+  /// seconds with the simulated time each running realization has reached (0: never).
+  SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run,
+                const std::filesystem::path& dir, double log_every);
+  void started(const SweepItem& item);
+  void finished(const SweepItem& item, int status);
+  /// Called often: redraws the terminal line, or prints the periodic log line when it is due.
+  void redraw();
   void end();
 
  private:
+  void log_running();
   std::size_t total_, done_, to_run_, ran_ = 0, failed_ = 0;
+  std::filesystem::path dir_;
+  double log_every_;
   bool tty_;
-  double start_;
+  double start_, last_log_;
+  std::set<std::string> running_;  // names of the realizations in flight
 };
 
 /// SIGINT/SIGTERM set the flag returned by sweep_stop_flag() while a SweepSignals lives.
@@ -125,6 +135,6 @@ std::atomic<bool>& sweep_stop_flag();
 /// reads the config; rank 0 hands out the pending realizations of shard K/N (all if N = 0) one at
 /// a time, runs some itself, and writes results.csv. Returns the exit status.
 int sweep_mpi(const std::filesystem::path& config, const std::filesystem::path& dir, int shard_k,
-              int shard_n);
+              int shard_n, double log_every);
 
 }  // namespace clogsim

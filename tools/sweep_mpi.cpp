@@ -29,7 +29,8 @@ constexpr int kTagResult = 1;  // worker -> rank 0: {finished index or -1, statu
 constexpr int kTagWork = 2;    // rank 0 -> worker: index to run, or -1 to stop
 }  // namespace
 
-int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shard_n) {
+int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shard_n,
+              double log_every) {
   int provided = 0, rank = 0, size = 1;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -81,8 +82,8 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
 
   int status = 0;
   try {
-    SweepProgress progress(slice, slice - todo.size(), todo.size());
-    std::size_t next = 0, remote = 0, bad = 0;
+    SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every);
+    std::size_t next = 0, bad = 0;
     int stopped = 0;  // workers told to stop
     std::thread own;
     std::atomic<int> own_status{-1};
@@ -90,7 +91,7 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
     bool own_busy = false;
     auto record = [&](std::size_t index, int st) {
       if (st != 0) ++bad;
-      progress.finished(plan->items()[index], st, dir);
+      progress.finished(plan->items()[index], st);
     };
     for (;;) {
       if (own_busy && own_status >= 0) {
@@ -100,6 +101,7 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
       }
       if (!own_busy && !stop && next < todo.size()) {
         own_item = todo[next++];
+        progress.started(plan->items()[own_item]);
         own_status = -1;
         own_busy = true;
         own = std::thread([&, index = own_item] {
@@ -114,13 +116,12 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
         MPI_Recv(msg, 2, MPI_LONG_LONG, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD,
                  MPI_STATUS_IGNORE);
         if (msg[0] >= 0) {
-          --remote;
           record(std::size_t(msg[0]), int(msg[1]));
         }
         long long work = -1;
         if (!stop && next < todo.size()) {
           work = static_cast<long long>(todo[next++]);
-          ++remote;
+          progress.started(plan->items()[std::size_t(work)]);
         } else {
           ++stopped;
         }
@@ -128,7 +129,7 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
         continue;
       }
       if (stopped == size - 1 && !own_busy) break;
-      progress.redraw(remote + (own_busy ? 1 : 0));
+      progress.redraw();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     progress.end();

@@ -200,6 +200,7 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
   expect_refused(sweep(""), "--shard '4/3' is not K/N", {"--shard", "4/3"});
   expect_refused(sweep(""), "--shard '2' is not K/N", {"--shard", "2"});
   expect_refused(sweep(""), "--jobs 0 is outside", {"--jobs", "0"});
+  expect_refused(sweep(""), "--log-every -1.000000 must be", {"--log-every", "-1"});
   EXPECT_NE(refusal({"/nonexistent/sweep.ini", "--out", "x"}).find("cannot read sweep config"),
             std::string::npos);
   EXPECT_NE(refusal({"--merge", "/nonexistent"}).find("no sweep.ini there"), std::string::npos);
@@ -242,6 +243,24 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
   }
   const std::string summary = slurp(dir / "out" / "runs" / "edmd_r0.4_chi0_0" / "summary.json");
   EXPECT_NE(summary.find("\"engine\": \"edmd\""), std::string::npos) << summary;
+  fs::remove_all(dir);
+}
+
+// Off a terminal (the log here), --log-every prints how far each running realization has got.
+TEST(Sweep, LogsTheProgressOfRunningRealizations) {
+  const fs::path dir = scratch("log_every");
+  const fs::path ini = write(dir / "tiny.ini",
+                             "[run]\nduration = 60\n[experiment]\nn_disks = 30\nsettle_time = 0.5\n"
+                             "[sweep]\nengines = box2d\nsize_ratios = 0.4\nmixing_ratios = 0\n"
+                             "realizations = 1\nbase_seed = 7\n");
+  const fs::path log = dir / "log.txt";
+  ASSERT_EQ(run({"sweep", ini, "--out", dir / "out", "--log-every", "0.1"}, log), 0) << slurp(log);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("0/1 done, 0 failed"), std::string::npos) << text;
+  EXPECT_NE(text.find("running: box2d_r0.4_chi0_0 (t = "), std::string::npos) << text;
+  // The default (600 s) says nothing during so short a sweep.
+  ASSERT_EQ(run({"sweep", ini, "--out", dir / "out2"}, dir / "log2.txt"), 0);
+  EXPECT_EQ(slurp(dir / "log2.txt").find("running:"), std::string::npos);
   fs::remove_all(dir);
 }
 
