@@ -351,7 +351,7 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
   }
   std::string csv =
       "engine,r,chi,realization,seed,Q,Q_tilde,exits_original,exits_added,arches_removed,"
-      "added_per_arch,events,wall_seconds\n";
+      "added_per_arch,events,escapes,max_overlap,wall_seconds\n";
   std::vector<std::string> missing;
   for (const auto& item : plan.items()) {
     std::string why;
@@ -371,6 +371,13 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
         events = std::to_string(c[k].get<long long>());
         break;
       }
+    // Integrity (empty for summaries written before it was recorded): disks that left through a
+    // wall, and the deepest overlap relative to the smaller radius.
+    std::string escapes, overlap;
+    if (s.contains("integrity")) {
+      escapes = std::to_string(s["integrity"]["escapes"].get<long>());
+      overlap = shortest(s["integrity"]["max_overlap"].get<double>());
+    }
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.2f", s["wall_seconds"].get<double>());
     csv += item.engine + "," + shortest(item.r) + "," + shortest(item.chi) + "," +
@@ -380,7 +387,7 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
            std::to_string(s["exits_added"].get<long>()) + "," +
            std::to_string(s["arches_removed"].get<long>()) + "," +
            (s["added_per_arch"].is_number() ? shortest(s["added_per_arch"].get<double>()) : "") +
-           "," + events + "," + wall + "\n";
+           "," + events + "," + escapes + "," + overlap + "," + wall + "\n";
   }
   replace_file(dir / "results.csv", csv);
   return missing;

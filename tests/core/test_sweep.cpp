@@ -241,6 +241,25 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
     };
     EXPECT_EQ(seed(pb, b2.size()), seed(pe, ed.size())) << csv;
   }
+  // The integrity columns: no escape, and the event-driven engine's overlaps at round-off level.
+  std::istringstream rows(slurp(dir / "out" / "results.csv"));
+  std::string header, row;
+  std::getline(rows, header);
+  EXPECT_EQ(header,
+            "engine,r,chi,realization,seed,Q,Q_tilde,exits_original,exits_added,arches_removed,"
+            "added_per_arch,events,escapes,max_overlap,wall_seconds");
+  int edmd_rows = 0;
+  while (std::getline(rows, row)) {
+    std::vector<std::string> cells;
+    std::istringstream cs(row);
+    for (std::string cell; std::getline(cs, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 15u) << row;
+    EXPECT_EQ(cells[12], "0") << row;
+    if (cells[0] != "edmd") continue;
+    ++edmd_rows;
+    EXPECT_LT(std::stod(cells[13]), 1e-9) << row;
+  }
+  EXPECT_EQ(edmd_rows, 2);
   const std::string summary = slurp(dir / "out" / "runs" / "edmd_r0.4_chi0_0" / "summary.json");
   EXPECT_NE(summary.find("\"engine\": \"edmd\""), std::string::npos) << summary;
   fs::remove_all(dir);
