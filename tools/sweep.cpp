@@ -93,6 +93,14 @@ nlohmann::json comparable(nlohmann::json j) {
   return j;
 }
 
+/// `j` without the settings sections of the engines not in `used`: a default changed in an engine
+/// that a sweep (or a realization) does not run must not make it look like another sweep.
+nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::string>& used) {
+  for (const char* engine : {"box2d", "edmd"})
+    if (!used.count(engine)) j.erase(engine);
+  return j;
+}
+
 /// The first setting whose value differs, as "key = a ... , b ...", or "" if none.
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
                              const std::string& a_name, const std::string& b_name) {
@@ -271,7 +279,9 @@ std::string SweepPlan::resolved_ini() const {
 }
 
 nlohmann::json SweepPlan::settings_json() const {
-  return comparable(base_.registry.to_json());
+  std::set<std::string> engines;
+  for (const auto& item : items_) engines.insert(item.engine);
+  return without_other_engines(comparable(base_.registry.to_json()), engines);
 }
 
 void SweepPlan::configure(const SweepItem& item, Configuration& config,
@@ -300,7 +310,8 @@ RunState run_state(const SweepPlan& plan, const SweepItem& item, const fs::path&
     return say(RunState::kMismatch, std::string("its config.ini cannot be read: ") + e.what());
   }
   plan.configure(item, want, run);
-  nlohmann::json g = got.registry.to_json(), w = want.registry.to_json();
+  nlohmann::json g = without_other_engines(got.registry.to_json(), {item.engine}),
+                 w = without_other_engines(want.registry.to_json(), {item.engine});
   g["run"].erase("out");
   w["run"].erase("out");
   const std::string diff = first_difference(g, w, "its config.ini", "the sweep");

@@ -56,7 +56,8 @@ class SweepPlan {
   const std::vector<SweepItem>& items() const { return items_; }
   /// The resolved sweep config as an INI file (what DIR/sweep.ini holds).
   std::string resolved_ini() const;
-  /// Every setting of the sweep as JSON, for comparing two sweeps.
+  /// Every setting of the sweep as JSON, for comparing two sweeps (without the sections of
+  /// engines the sweep does not run).
   nlohmann::json settings_json() const;
   /// The configuration of one realization, writing into `run_dir`.
   void configure(const SweepItem& item, Configuration& config,

@@ -283,6 +283,40 @@ TEST(Sweep, LogsTheProgressOfRunningRealizations) {
   fs::remove_all(dir);
 }
 
+// A default changed since (here: an old edmd.sleep_group) in an engine the sweep does not run does
+// not stop it from resuming; in an engine it runs, it does.
+TEST(Sweep, ResumesDespiteChangedSettingsOfAnotherEngine) {
+  const fs::path dir = scratch("other_engine");
+  const std::string tiny =
+      "[run]\nduration = 0.3\n[experiment]\nn_disks = 20\nsettle_time = 0.3\n"
+      "[sweep]\nsize_ratios = 0.4\nmixing_ratios = 0\nrealizations = 1\nbase_seed = 7\n";
+  // As if written by a clogsim whose default sleep_group was 12345.
+  auto age = [](const fs::path& ini) {
+    std::string text = slurp(ini);
+    const auto at = text.find("sleep_group = ");
+    ASSERT_NE(at, std::string::npos) << ini;
+    text.replace(at, text.find('\n', at) - at, "sleep_group = 12345");
+    write(ini, text);
+  };
+  for (const std::string engine : {"box2d", "edmd"}) {
+    const fs::path ini = write(dir / (engine + ".ini"), tiny + "engines = " + engine + "\n");
+    const fs::path out = dir / engine, log = dir / (engine + ".log");
+    ASSERT_EQ(run({"sweep", ini, "--out", out}, log), 0) << slurp(log);
+    age(out / "sweep.ini");
+    age(out / "runs" / (engine + "_r0.4_chi0_0") / "config.ini");
+    const int status = run({"sweep", ini, "--out", out}, log);
+    if (engine == "box2d") {
+      EXPECT_EQ(status, 0) << slurp(log);
+      EXPECT_NE(slurp(log).find("1 already done, 0 to run"), std::string::npos) << slurp(log);
+    } else {
+      EXPECT_EQ(status, 2) << slurp(log);
+      EXPECT_NE(slurp(log).find("edmd.sleep_group = 12345 in its sweep.ini"), std::string::npos)
+          << slurp(log);
+    }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, MergeRefusesMixedConfigsAndListsMissingRealizations) {
   const fs::path dir = scratch("merge");
   const fs::path ini = write(dir / "one.ini",
