@@ -467,11 +467,12 @@ void SweepProgress::finished(const SweepItem& item, int status) {
 }
 
 void SweepProgress::redraw() {
-  const double elapsed = now_seconds() - start_;
+  const double now = now_seconds();
   if (!tty_) {
-    if (log_every_ > 0.0 && now_seconds() - last_log_ >= log_every_) log_running();
+    if (log_every_ > 0.0 && now - last_log_ >= log_every_) log_running();
     return;
   }
+  const double elapsed = now - start_;
   const std::size_t left = to_run_ - ran_ - failed_;
   char eta[32] = "?";
   if (ran_ > 0) std::snprintf(eta, sizeof eta, "%.0f s", elapsed * double(left) / double(ran_));
