@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -229,37 +230,31 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
             "realizations = 2\nbase_seed = 7\n");
   const fs::path log = dir / "log.txt";
   ASSERT_EQ(run({"sweep", ini, "--out", dir / "out", "--jobs", "2"}, log), 0) << slurp(log);
-  const std::string csv = deterministic_part(dir / "out" / "results.csv");
-  for (int i = 0; i < 2; ++i) {
-    const std::string b2 = "box2d,0.4,0," + std::to_string(i) + ",";
-    const std::string ed = "edmd,0.4,0," + std::to_string(i) + ",";
-    const auto pb = csv.find(b2), pe = csv.find(ed);
-    ASSERT_NE(pb, std::string::npos) << csv;
-    ASSERT_NE(pe, std::string::npos) << csv;
-    const auto seed = [&](std::size_t at, std::size_t skip) {
-      return csv.substr(at + skip, csv.find(',', at + skip) - at - skip);
-    };
-    EXPECT_EQ(seed(pb, b2.size()), seed(pe, ed.size())) << csv;
-  }
-  // The integrity columns: no escape, and the event-driven engine's overlaps at round-off level.
+  // One row per (engine, realization), realization i of both engines with the same seed; the
+  // integrity columns: no escape, and the event-driven engine's overlaps at round-off level.
   std::istringstream rows(slurp(dir / "out" / "results.csv"));
   std::string header, row;
   std::getline(rows, header);
   EXPECT_EQ(header,
             "engine,r,chi,realization,seed,Q,Q_tilde,exits_original,exits_added,arches_removed,"
             "added_per_arch,events,escapes,max_overlap,wall_seconds");
-  int edmd_rows = 0;
+  std::map<std::string, std::string> seed;  // "engine,realization" -> seed
   while (std::getline(rows, row)) {
     std::vector<std::string> cells;
     std::istringstream cs(row);
     for (std::string cell; std::getline(cs, cell, ',');) cells.push_back(cell);
     ASSERT_EQ(cells.size(), 15u) << row;
+    seed[cells[0] + "," + cells[3]] = cells[4];
     EXPECT_EQ(cells[12], "0") << row;
-    if (cells[0] != "edmd") continue;
-    ++edmd_rows;
-    EXPECT_LT(std::stod(cells[13]), 1e-9) << row;
+    if (cells[0] == "edmd") {
+      EXPECT_LT(std::stod(cells[13]), 1e-9) << row;
+    }
   }
-  EXPECT_EQ(edmd_rows, 2);
+  ASSERT_EQ(seed.size(), 4u);
+  for (const char* i : {"0", "1"}) {
+    ASSERT_TRUE(seed.count(std::string("box2d,") + i) && seed.count(std::string("edmd,") + i));
+    EXPECT_EQ(seed[std::string("box2d,") + i], seed[std::string("edmd,") + i]) << i;
+  }
   const std::string summary = slurp(dir / "out" / "runs" / "edmd_r0.4_chi0_0" / "summary.json");
   EXPECT_NE(summary.find("\"engine\": \"edmd\""), std::string::npos) << summary;
   fs::remove_all(dir);
