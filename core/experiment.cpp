@@ -8,6 +8,7 @@
 
 #include "core/arch.hpp"
 #include "core/integrity.hpp"
+#include "core/kick.hpp"
 #include "core/random.hpp"
 #include "core/reinjection.hpp"
 
@@ -22,19 +23,7 @@ Experiment::Experiment(const ExperimentSettings& settings, std::uint64_t seed)
 }
 
 std::vector<Vec2> Experiment::kick_impulses(long k) const {
-  RandomStream rng(seed_, Stream::kKick, static_cast<std::uint64_t>(k));
-  auto draw = [&] {
-    const double phi = 2.0 * M_PI * rng.uniform();
-    const double j = settings_.kick_max_impulse * rng.uniform();
-    return Vec2(j * std::cos(phi), j * std::sin(phi));
-  };
-  std::vector<Vec2> impulses(disks_.properties.size());
-  for (auto& j : impulses) j = draw();
-  // The global kick is drawn after the individual ones, so switching it off leaves them alone.
-  const Vec2 global = draw();
-  if (settings_.global_kick)
-    for (auto& j : impulses) j += global;
-  return impulses;
+  return clogsim::kick_impulses(settings_, disks_.properties.size(), seed_, k);
 }
 
 std::vector<Vec2> Experiment::positions(const Engine& engine) const {

@@ -1,0 +1,19 @@
+// The paper's vibration (DESIGN.md §1): every kick_period, each disk receives an impulse of
+// uniform random direction and magnitude uniform in [0, kick_max_impulse], plus (global_kick) one
+// more impulse drawn from the same distribution and given identically to every disk.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/experiment_settings.hpp"
+#include "geometry/vec.hpp"
+
+namespace clogsim {
+
+/// The impulses [N s] of kick number k (k = 1, 2, ...) on n disks, from the kick stream of `seed`:
+/// the same (seed, k) gives the same impulses on any engine and machine.
+std::vector<Vec2> kick_impulses(const ExperimentSettings& s, std::size_t n, std::uint64_t seed,
+                                long k);
+
+}  // namespace clogsim
