@@ -21,6 +21,7 @@ enum class Stream : std::uint64_t {
   kKick = 3,         ///< index = kick number
   kReinjection = 4,  ///< index = re-injection number
   kSweep = 5,        ///< index = realization number (seeds of a sweep)
+  kClogTrial = 6,    ///< index = (clog index << 20) + trial (kick seeds of `clog-survival`)
 };
 
 /// splitmix64 finaliser: a bijective 64-bit mixer.

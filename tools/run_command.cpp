@@ -28,6 +28,16 @@ extern "C" void on_signal(int) {
   g_stop = true;
 }
 
+}  // namespace
+
+const std::atomic<bool>* stop_on_signals() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return &g_stop;
+}
+
+namespace {
+
 std::string default_out(std::uint64_t seed) {
   char buf[32];
   const std::time_t now = std::time(nullptr);
@@ -87,11 +97,9 @@ int run_command(const std::vector<std::string>& args) {
   config.validate();
 
   if (config.run.out.empty()) config.run.out = default_out(config.run.seed);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   RealizationOptions options;
   options.progress_bar = !vm.count("quiet") && isatty(STDERR_FILENO);
-  options.stop = &g_stop;
+  options.stop = stop_on_signals();
   const nlohmann::json s = run_realization(config, config.run.out, options);
   std::printf(
       "%s r=%g chi=%g seed=%llu: Q=%.4f /s  Q_tilde=%.4f /s  arches=%ld  exits=%ld+%ld  "

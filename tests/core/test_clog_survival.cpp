@@ -1,0 +1,186 @@
+// `clogsim clog-survival`: a clogged state set up again and kicked, on both engines. Checked on
+// staged states with known answers: an unsupported disk over the aperture leaves at the free-fall
+// time, a trial shorter than any fall holds with the kicks counted, and bad run folders are
+// refused with a sentence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/settings.hpp"
+#include "tools/commands.hpp"
+#include "tools/configuration.hpp"
+
+namespace clogsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kDisks = 12;
+constexpr double kRadius = 0.065;  // the paper's original disks; the pure system
+
+// A run folder with the configuration of `kDisks` pure disks and one removed arch whose state
+// has disk 0 at (x0, y0) and the others in two rows high in the silo.
+fs::path staged_run(const std::string& name, double x0, double y0, double radius0 = kRadius) {
+  const fs::path dir = fs::temp_directory_path() / ("clogsim_clog_survival_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Configuration config;
+  config.registry.set("experiment.n_disks", std::to_string(kDisks));
+  config.registry.set("experiment.mixing_ratio", "0");
+  config.registry.set("run.seed", "7");
+  std::ofstream(dir / "config.ini") << config.registry.to_ini();
+  nlohmann::json all = nlohmann::json::array();
+  for (int i = 0; i < kDisks; ++i) {
+    const bool first = i == 0;
+    all.push_back({{"id", i},
+                   {"species", "original"},
+                   {"x", first ? x0 : -0.35 + 0.14 * ((i - 1) % 6)},
+                   {"y", first ? y0 : 5.0 + 0.14 * ((i - 1) / 6)},
+                   {"radius", first ? radius0 : kRadius}});
+  }
+  const nlohmann::json rec{{"index", 0}, {"time", 12.5}, {"found", true}, {"all", all}};
+  std::ofstream(dir / "arches.jsonl")
+      << nlohmann::json{{"index", 0}, {"found", false}}.dump() << "\n"
+      << rec.dump() << "\n";
+  return dir;
+}
+
+struct Row {
+  std::string outcome;
+  double time;
+  long kicks;
+  double moved;
+};
+
+std::vector<Row> run_trials(std::vector<std::string> args) {
+  const int status = clog_survival_command(args);
+  EXPECT_EQ(status, 0);
+  const fs::path out = args.at(std::find(args.begin(), args.end(), "--out") - args.begin() + 1);
+  std::ifstream in(out);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "arch,trial,kick_seed,outcome,time,kicks,moved,wall_seconds");
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    EXPECT_EQ(f.size(), 8u) << line;
+    if (f.size() == 8) rows.push_back({f[3], std::stod(f[4]), std::stol(f[5]), std::stod(f[6])});
+  }
+  return rows;
+}
+
+const char* kEngines[] = {"edmd", "box2d"};
+
+TEST(ClogSurvival, AnUnsupportedDiskOverTheApertureLeavesAtTheFreeFallTime) {
+  const double h = 0.03;  // centre height above the exit line: falls out before the first kick
+  const double t_fall = std::sqrt(2.0 * h / 9.8);
+  const fs::path dir = staged_run("fall", 0.0, h);
+  for (const char* engine : kEngines) {
+    const auto rows = run_trials(
+        {dir.string(), "--engine", engine, "--trials", "2", "--out", (dir / "o.csv").string()});
+    ASSERT_EQ(rows.size(), 2u) << engine;
+    for (const Row& r : rows) {
+      EXPECT_EQ(r.outcome, "broke") << engine;
+      EXPECT_EQ(r.kicks, 0) << engine;
+      // Exact on the event-driven engine; the time-stepped one sees the exit at the end of the
+      // step in which it happens (1 ms steps), with its first-order integrator's lag.
+      EXPECT_NEAR(r.time, t_fall, std::string(engine) == "edmd" ? 1e-12 : 2.5e-3) << engine;
+    }
+  }
+}
+
+TEST(ClogSurvival, AStateThatCannotEmptyInTheTrialHoldsThroughItsKicks) {
+  // Disk 0 high on the axis: a 1.5 m fall takes 0.55 s, longer than the 0.25 s trial.
+  const fs::path dir = staged_run("hold", 0.0, 1.5);
+  for (const char* engine : kEngines) {
+    const auto rows = run_trials(
+        {dir.string(), "--engine", engine, "--for", "0.25", "--out", (dir / "o.csv").string()});
+    ASSERT_EQ(rows.size(), 1u) << engine;
+    EXPECT_EQ(rows[0].outcome, "held") << engine;
+    EXPECT_DOUBLE_EQ(rows[0].time, 0.25) << engine;
+    EXPECT_EQ(rows[0].kicks, 2) << engine;  // at 0.1 and 0.2 s
+  }
+}
+
+TEST(ClogSurvival, TheSameSeedGivesTheSameTrials) {
+  const fs::path dir = staged_run("same", 0.05, 0.6);
+  auto csv_without_wall = [&](const std::string& engine) {
+    run_trials({dir.string(), "--engine", engine, "--for", "0.5", "--trials", "2", "--out",
+                (dir / "o.csv").string()});
+    std::ifstream in(dir / "o.csv");
+    std::string text, line;
+    while (std::getline(in, line)) text += line.substr(0, line.rfind(',')) + "\n";
+    return text;
+  };
+  for (const char* engine : kEngines) {
+    const std::string a = csv_without_wall(engine);
+    EXPECT_EQ(a, csv_without_wall(engine)) << engine;
+    // Two trials of one state have different kick seeds (the third column).
+    std::stringstream ss(a);
+    std::vector<std::string> seeds;
+    for (std::string line; std::getline(ss, line);) {
+      std::stringstream fields(line);
+      std::string f;
+      for (int k = 0; k < 3; ++k) std::getline(fields, f, ',');
+      seeds.push_back(f);
+    }
+    ASSERT_EQ(seeds.size(), 3u) << engine;
+    EXPECT_NE(seeds[1], seeds[2]) << engine;
+  }
+}
+
+std::string refusal(std::vector<std::string> args) {
+  try {
+    clog_survival_command(args);
+  } catch (const SettingsError& e) {
+    return e.what();
+  }
+  return "ACCEPTED";
+}
+
+TEST(ClogSurvival, RefusesWhatItCannotSetUp) {
+  const fs::path dir = staged_run("bad", 0.0, 1.0);
+  const std::string out = (dir / "o.csv").string();
+  EXPECT_NE(refusal({(dir / "nowhere").string()}).find("is not a run folder"), std::string::npos);
+  EXPECT_NE(refusal({dir.string(), "--arches", "3", "--out", out}).find("has no removed arch 3"),
+            std::string::npos);
+  EXPECT_NE(refusal({dir.string(), "--arches", "x", "--out", out}).find("expected arch indices"),
+            std::string::npos);
+  EXPECT_NE(refusal({dir.string(), "--for", "0", "--out", out}).find("--for must be"),
+            std::string::npos);
+  // A state from another configuration (a disk of another size).
+  const fs::path other = staged_run("bad_radius", 0.0, 1.0, 0.05);
+  EXPECT_NE(refusal({other.string(), "--out", out}).find("has radius"), std::string::npos);
+  // A line cut short (a run killed while writing).
+  std::ofstream(dir / "arches.jsonl", std::ios::app) << "{\"index\": 1, \"fou";
+  EXPECT_NE(refusal({dir.string(), "--out", out}).find("line 3 is not JSON"), std::string::npos);
+  // Overlapping disks: the event-driven engine cannot start from them (Box2D can).
+  const fs::path overlap = staged_run("overlap", -0.33, 5.0);
+  EXPECT_NE(refusal({overlap.string(), "--engine", "edmd", "--out", out}).find("overlap"),
+            std::string::npos);
+}
+
+TEST(ClogSurvival, SeparatesOverlappingDisksForTheEventDrivenEngine) {
+  // Disk 0 1 cm into disk 1 from below (disk 1's other neighbours 1 and 0.5 cm away): each moves
+  // half the overlap along the line of centres, and nothing else moves.
+  const fs::path dir = staged_run("separate", -0.35, 5.0 - 0.12);
+  const auto rows = run_trials({dir.string(), "--engine", "edmd", "--separate", "--for", "0.05",
+                                "--out", (dir / "o.csv").string()});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].outcome, "held");
+  EXPECT_NEAR(rows[0].moved, 0.005, 1e-8);
+  const fs::path apart = staged_run("apart", 0.0, 1.0);
+  const auto none = run_trials({apart.string(), "--engine", "edmd", "--separate", "--for", "0.05",
+                                "--out", (apart / "o.csv").string()});
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none[0].moved, 0.0);
+}
+
+}  // namespace
+}  // namespace clogsim
