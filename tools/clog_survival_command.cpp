@@ -33,6 +33,9 @@ namespace {
 struct ClogState {
   int index = 0;
   std::vector<Vec2> positions;
+  std::vector<int> arch;  ///< the arch's disks, left wall to right
+  int n_added = 0;        ///< added disks in the arch
+  bool weak = false;      ///< its largest branch-vector angle exceeds 180 degrees
 };
 
 /// The found arches of `file`, checked against the disks of the run's configuration.
@@ -51,26 +54,36 @@ std::vector<ClogState> read_clogs(const fs::path& file, const DiskSet& disks) {
       throw SettingsError(where + " is not JSON (" + e.what() + "); a run killed mid-line?");
     }
     if (!j.value("found", false)) continue;  // no arch: no clogged state to test
-    ClogState c;
-    c.index = j.at("index").get<int>();
-    c.positions.assign(disks.properties.size(), Vec2(NAN, NAN));
-    for (const auto& d : j.at("all")) {
-      const int id = d.at("id").get<int>();
-      if (id < 0 || id >= static_cast<int>(disks.properties.size()))
-        throw SettingsError(where + ": disk " + std::to_string(id) +
-                            " is not a disk of the run's configuration");
-      const double r = d.at("radius").get<double>();
-      const double want = disks.properties[id].radius;
-      if (std::abs(r - want) > 1e-12 * want)
-        throw SettingsError(where + ": disk " + std::to_string(id) + " has radius " +
-                            std::to_string(r) + " m, the configuration gives " +
-                            std::to_string(want) + " m");
-      c.positions[id] = Vec2(d.at("x").get<double>(), d.at("y").get<double>());
+    try {
+      ClogState c;
+      c.index = j.at("index").get<int>();
+      c.positions.assign(disks.properties.size(), Vec2(NAN, NAN));
+      for (const auto& d : j.at("disks")) c.arch.push_back(d.at("id").get<int>());
+      c.n_added = j.value("n_added", 0);
+      c.weak = j.value("weak", false);
+      for (const auto& d : j.at("all")) {
+        const int id = d.at("id").get<int>();
+        if (id < 0 || id >= static_cast<int>(disks.properties.size()))
+          throw SettingsError(where + ": disk " + std::to_string(id) +
+                              " is not a disk of the run's configuration");
+        const double r = d.at("radius").get<double>();
+        const double want = disks.properties[id].radius;
+        if (std::abs(r - want) > 1e-12 * want)
+          throw SettingsError(where + ": disk " + std::to_string(id) + " has radius " +
+                              std::to_string(r) + " m, the configuration gives " +
+                              std::to_string(want) + " m");
+        c.positions[id] = Vec2(d.at("x").get<double>(), d.at("y").get<double>());
+      }
+      for (const auto& p : c.positions)
+        if (!std::isfinite(p.x()))
+          throw SettingsError(where + ": not every disk of the configuration is listed");
+      for (int id : c.arch)
+        if (id < 0 || id >= static_cast<int>(disks.properties.size()))
+          throw SettingsError(where + ": arch disk " + std::to_string(id) + " is not a disk");
+      clogs.push_back(std::move(c));
+    } catch (const nlohmann::json::exception& e) {
+      throw SettingsError(where + " is not an arch record of clogsim (" + e.what() + ")");
     }
-    for (const auto& p : c.positions)
-      if (!std::isfinite(p.x()))
-        throw SettingsError(where + ": not every disk of the configuration is listed");
-    clogs.push_back(std::move(c));
   }
   return clogs;
 }
@@ -103,7 +116,7 @@ double separate_disks(Scene& scene) {
   const std::size_t n = scene.disks.size();
   std::vector<Vec2> start(n);
   for (std::size_t i = 0; i < n; ++i) start[i] = scene.initial[i].position;
-  constexpr double kMargin = 1e-9;  // relative: separated disks end this far apart
+  constexpr double kMargin = 1e-9;  // relative: a separated pair ends this far apart
   for (int sweep = 0; sweep < 100000; ++sweep) {
     bool moved = false;
     for (std::size_t i = 0; i < n; ++i) {
@@ -111,10 +124,10 @@ double separate_disks(Scene& scene) {
       const double ri = scene.disks[i].radius;
       for (std::size_t j = i + 1; j < n; ++j) {
         Vec2& pj = scene.initial[j].position;
-        const double want = (ri + scene.disks[j].radius) * (1.0 + kMargin);
+        const double contact = ri + scene.disks[j].radius, want = contact * (1.0 + kMargin);
         const Vec2 d = pi - pj;
         const double dist = d.norm();
-        if (dist >= want) continue;
+        if (dist >= contact) continue;  // tested against contact, so round-off cannot cycle
         const Vec2 u = dist > 0.0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
         pi += 0.5 * (want - dist) * u;
         pj -= 0.5 * (want - dist) * u;
@@ -123,7 +136,7 @@ double separate_disks(Scene& scene) {
       for (const Wall& w : scene.walls) {
         const Vec2 c = closest_point(w.segment, pi);
         const double dist = (pi - c).norm(), want = ri * (1.0 + kMargin);
-        if (dist >= want || dist == 0.0) continue;
+        if (dist >= ri || dist == 0.0) continue;
         pi = c + (pi - c) * (want / dist);
         moved = true;
       }
@@ -143,11 +156,20 @@ struct Trial {
   std::string outcome = "held";
   double time = 0.0;  ///< of the first exit, or the end of the trial [s]
   long kicks = 0;
+  double drift = 0.0;  ///< the largest displacement of an arch disk by `time` [m]
 };
 
-Trial kick_clog(Engine& engine, const ExperimentSettings& s, std::size_t n, std::uint64_t seed,
+Trial kick_clog(Engine& engine, const ExperimentSettings& s, const ClogState& c, std::uint64_t seed,
                 double until, const std::atomic<bool>& stop) {
   Trial t;
+  std::vector<Vec2> start;
+  for (int id : c.arch) start.push_back(engine.state(id).position);
+  auto drift = [&] {
+    double most = 0.0;
+    for (std::size_t k = 0; k < c.arch.size(); ++k)
+      most = std::max(most, (engine.state(c.arch[k]).position - start[k]).norm());
+    return most;
+  };
   for (long k = 1;; ++k) {
     const double target = std::min(k * s.kick_period, until);
     while (engine.time() < target) {
@@ -160,13 +182,15 @@ Trial kick_clog(Engine& engine, const ExperimentSettings& s, std::size_t n, std:
       t.time = engine.time();
       t.outcome =
           passed_through_aperture(s.silo, engine.state(out.front()).position) ? "broke" : "escaped";
+      t.drift = drift();
       return t;
     }
     if (target >= until) break;
-    engine.apply_impulses(kick_impulses(s, n, seed, k));
+    engine.apply_impulses(kick_impulses(s, c.positions.size(), seed, k));
     ++t.kicks;
   }
   t.time = engine.time();
+  t.drift = drift();
   return t;
 }
 
@@ -205,8 +229,11 @@ int clog_survival_command(const std::vector<std::string>& args) {
   po::notify(vm);
   if (vm.count("help")) {
     std::cout << opts
-              << "\nCSV columns: arch, trial, kick_seed, outcome (held, broke, escaped), time [s] "
-                 "(of the first exit, or the trial's end), kicks, wall_seconds.\n";
+              << "\nCSV columns: arch (its index in arches.jsonl), trial, kick_seed, arch_disks, "
+                 "n_added (added disks in the arch), weak (largest branch angle > 180 degrees), "
+                 "outcome (held, broke, escaped), time [s] (of the first exit, or the trial's "
+                 "end), kicks, drift [m] (the largest displacement of an arch disk by then), moved "
+                 "[m] (the largest displacement by --separate), wall_seconds.\n";
     return 0;
   }
   if (!vm.count("run"))
@@ -249,7 +276,9 @@ int clog_survival_command(const std::vector<std::string>& args) {
                                             : dir / ("clog-survival-" + engine_name + ".csv");
   std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (!out) throw SettingsError("cannot write " + out_path.string());
-  std::fprintf(out, "arch,trial,kick_seed,outcome,time,kicks,moved,wall_seconds\n");
+  std::fprintf(out,
+               "arch,trial,kick_seed,arch_disks,n_added,weak,outcome,time,kicks,drift,moved,"
+               "wall_seconds\n");
   std::fflush(out);
   const std::atomic<bool>* stop = stop_on_signals();
 
@@ -277,7 +306,7 @@ int clog_survival_command(const std::vector<std::string>& args) {
       const auto index = (static_cast<std::uint64_t>(c.index) << 20) + static_cast<unsigned>(trial);
       const std::uint64_t seed = RandomStream(base, Stream::kClogTrial, index).bits();
       const auto start = std::chrono::steady_clock::now();
-      const Trial t = kick_clog(*engine, es, disks.properties.size(), seed, until, *stop);
+      const Trial t = kick_clog(*engine, es, c, seed, until, *stop);
       if (t.outcome == "interrupted") {
         std::fclose(out);
         std::cerr << "clogsim clog-survival: interrupted; " << done << " trials are in "
@@ -286,9 +315,9 @@ int clog_survival_command(const std::vector<std::string>& args) {
       }
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(out, "%d,%d,%llu,%s,%.17g,%ld,%.6g,%.3f\n", c.index, trial,
-                   static_cast<unsigned long long>(seed), t.outcome.c_str(), t.time, t.kicks, moved,
-                   wall);
+      std::fprintf(out, "%d,%d,%llu,%zu,%d,%d,%s,%.17g,%ld,%.6g,%.6g,%.3f\n", c.index, trial,
+                   static_cast<unsigned long long>(seed), c.arch.size(), c.n_added, c.weak ? 1 : 0,
+                   t.outcome.c_str(), t.time, t.kicks, t.drift, moved, wall);
       std::fflush(out);
       ++done;
       broke += t.outcome == "broke";

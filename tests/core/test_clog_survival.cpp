@@ -42,7 +42,9 @@ fs::path staged_run(const std::string& name, double x0, double y0, double radius
                    {"y", first ? y0 : 5.0 + 0.14 * ((i - 1) / 6)},
                    {"radius", first ? radius0 : kRadius}});
   }
-  const nlohmann::json rec{{"index", 0}, {"time", 12.5}, {"found", true}, {"all", all}};
+  const nlohmann::json arch = nlohmann::json::array({{{"id", 0}}});  // disk 0 stands for the arch
+  const nlohmann::json rec{{"index", 0},    {"time", 12.5}, {"found", true},
+                           {"disks", arch}, {"n_added", 0}, {"all", all}};
   std::ofstream(dir / "arches.jsonl")
       << nlohmann::json{{"index", 0}, {"found", false}}.dump() << "\n"
       << rec.dump() << "\n";
@@ -53,6 +55,7 @@ struct Row {
   std::string outcome;
   double time;
   long kicks;
+  double drift;
   double moved;
 };
 
@@ -63,14 +66,17 @@ std::vector<Row> run_trials(std::vector<std::string> args) {
   std::ifstream in(out);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "arch,trial,kick_seed,outcome,time,kicks,moved,wall_seconds");
+  EXPECT_EQ(line,
+            "arch,trial,kick_seed,arch_disks,n_added,weak,outcome,time,kicks,drift,moved,"
+            "wall_seconds");
   std::vector<Row> rows;
   while (std::getline(in, line)) {
     std::stringstream ss(line);
     std::vector<std::string> f;
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    EXPECT_EQ(f.size(), 8u) << line;
-    if (f.size() == 8) rows.push_back({f[3], std::stod(f[4]), std::stol(f[5]), std::stod(f[6])});
+    EXPECT_EQ(f.size(), 12u) << line;
+    if (f.size() == 12)
+      rows.push_back({f[6], std::stod(f[7]), std::stol(f[8]), std::stod(f[9]), std::stod(f[10])});
   }
   return rows;
 }
@@ -90,7 +96,11 @@ TEST(ClogSurvival, AnUnsupportedDiskOverTheApertureLeavesAtTheFreeFallTime) {
       EXPECT_EQ(r.kicks, 0) << engine;
       // Exact on the event-driven engine; the time-stepped one sees the exit at the end of the
       // step in which it happens (1 ms steps), with its first-order integrator's lag.
-      EXPECT_NEAR(r.time, t_fall, std::string(engine) == "edmd" ? 1e-12 : 2.5e-3) << engine;
+      const bool exact = std::string(engine) == "edmd";
+      EXPECT_NEAR(r.time, t_fall, exact ? 1e-12 : 2.5e-3) << engine;
+      // The "arch" (disk 0) has fallen h when its centre crosses the exit line; Box2D reports
+      // the end of that step, at most one step of 0.8 m/s later.
+      EXPECT_NEAR(r.drift, exact ? h : h + 0.4e-3, exact ? 1e-12 : 0.5e-3) << engine;
     }
   }
 }
@@ -157,6 +167,11 @@ TEST(ClogSurvival, RefusesWhatItCannotSetUp) {
   // A state from another configuration (a disk of another size).
   const fs::path other = staged_run("bad_radius", 0.0, 1.0, 0.05);
   EXPECT_NE(refusal({other.string(), "--out", out}).find("has radius"), std::string::npos);
+  // A record without the fields of clogsim's arches.
+  const fs::path foreign = staged_run("foreign", 0.0, 1.0);
+  std::ofstream(foreign / "arches.jsonl") << "{\"index\": 0, \"found\": true}\n";
+  EXPECT_NE(refusal({foreign.string(), "--out", out}).find("line 1 is not an arch record"),
+            std::string::npos);
   // A line cut short (a run killed while writing).
   std::ofstream(dir / "arches.jsonl", std::ios::app) << "{\"index\": 1, \"fou";
   EXPECT_NE(refusal({dir.string(), "--out", out}).find("line 3 is not JSON"), std::string::npos);
