@@ -10,7 +10,6 @@
 #include <sstream>
 
 namespace clogsim {
-namespace {
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -18,6 +17,22 @@ std::string trim(const std::string& s) {
   const auto e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
 }
+
+std::vector<std::string> split_list(const std::string& key, const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item = trim(item);
+    if (item.empty())
+      throw SettingsError(key + " = '" + text + "' has an empty entry: give a comma list");
+    out.push_back(item);
+  }
+  if (out.empty()) throw SettingsError(key + " is empty: give at least one value");
+  return out;
+}
+
+namespace {
 
 std::string format_double(double v) {
   // The shortest text that reads back to the same double.

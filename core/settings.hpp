@@ -29,6 +29,13 @@ class SettingsError : public std::runtime_error {
 /// Levenshtein distance between two words, for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
+/// `s` without leading and trailing white space.
+std::string trim(const std::string& s);
+
+/// The trimmed entries of the comma list `text`, the value of `key` (named in the errors):
+/// refuses an empty list and an empty entry.
+std::vector<std::string> split_list(const std::string& key, const std::string& text);
+
 class SettingsRegistry {
  public:
   /// A real number in [min, max]; an open end excludes the bound itself.

@@ -90,10 +90,7 @@ std::vector<ClogState> read_clogs(const fs::path& file, const DiskSet& disks) {
 
 std::vector<int> parse_indices(const std::string& text) {
   std::vector<int> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, comma - start);
+  for (const std::string& item : split_list("--arches", text)) {
     std::size_t used = 0;
     int v = -1;
     try {
@@ -101,10 +98,9 @@ std::vector<int> parse_indices(const std::string& text) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (item.empty() || used != item.size() || v < 0)
+    if (used != item.size() || v < 0)
       throw SettingsError("--arches '" + text + "': expected arch indices like 0,3,7");
     out.push_back(v);
-    start = comma + 1;
   }
   return out;
 }
