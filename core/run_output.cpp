@@ -57,11 +57,11 @@ RunWriter::~RunWriter() {
   if (arches_) std::fclose(arches_);
 }
 
-void RunWriter::append(std::FILE* f, const std::string& line) {
+void append_line(std::FILE* f, const std::string& line, const std::string& where) {
   // One fwrite of a whole line, then a flush: a kill leaves only complete lines behind (short
   // writes to a local file are not split in practice).
   if (std::fwrite(line.data(), 1, line.size(), f) != line.size() || std::fflush(f) != 0)
-    throw std::runtime_error("write error in " + dir_.string() + ": " + std::strerror(errno));
+    throw std::runtime_error("write error in " + where + ": " + std::strerror(errno));
 }
 
 void RunWriter::on_exit(const ExitRecord& e) {

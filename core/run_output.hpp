@@ -19,6 +19,10 @@ namespace clogsim {
 /// Write `text` to `path` atomically (a temp file in the same folder, then rename).
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
+/// Append one complete line to `f` in one write and flush it, so that a kill leaves only complete
+/// lines behind; throws std::runtime_error naming `where` on a write error.
+void append_line(std::FILE* f, const std::string& line, const std::string& where);
+
 /// Create `dir` (and parents) and check it can be written; throws SettingsError naming `key`.
 void prepare_output_folder(const std::filesystem::path& dir, const std::string& key);
 
@@ -35,7 +39,7 @@ class RunWriter final : public ExperimentObserver {
   void write_summary();
 
  private:
-  void append(std::FILE* f, const std::string& line);
+  void append(std::FILE* f, const std::string& line) { append_line(f, line, dir_.string()); }
   std::filesystem::path dir_;
   const Experiment& experiment_;
   std::function<nlohmann::json()> summary_;

@@ -20,6 +20,7 @@
 #include "core/integrity.hpp"
 #include "core/kick.hpp"
 #include "core/random.hpp"
+#include "core/run_output.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 
@@ -59,7 +60,6 @@ std::vector<ClogState> read_clogs(const fs::path& file, const DiskSet& disks) {
       c.index = j.at("index").get<int>();
       c.positions.assign(disks.properties.size(), Vec2(NAN, NAN));
       for (const auto& d : j.at("disks")) c.arch.push_back(d.at("id").get<int>());
-      c.n_added = j.value("n_added", 0);
       c.weak = j.value("weak", false);
       for (const auto& d : j.at("all")) {
         const int id = d.at("id").get<int>();
@@ -77,9 +77,11 @@ std::vector<ClogState> read_clogs(const fs::path& file, const DiskSet& disks) {
       for (const auto& p : c.positions)
         if (!std::isfinite(p.x()))
           throw SettingsError(where + ": not every disk of the configuration is listed");
-      for (int id : c.arch)
+      for (int id : c.arch) {
         if (id < 0 || id >= static_cast<int>(disks.properties.size()))
           throw SettingsError(where + ": arch disk " + std::to_string(id) + " is not a disk");
+        c.n_added += disks.species[id] == Species::kAdded;
+      }
       clogs.push_back(std::move(c));
     } catch (const nlohmann::json::exception& e) {
       throw SettingsError(where + " is not an arch record of clogsim (" + e.what() + ")");
@@ -272,10 +274,10 @@ int clog_survival_command(const std::vector<std::string>& args) {
                                             : dir / ("clog-survival-" + engine_name + ".csv");
   std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (!out) throw SettingsError("cannot write " + out_path.string());
-  std::fprintf(out,
-               "arch,trial,kick_seed,arch_disks,n_added,weak,outcome,time,kicks,drift,moved,"
-               "wall_seconds\n");
-  std::fflush(out);
+  append_line(out,
+              "arch,trial,kick_seed,arch_disks,n_added,weak,outcome,time,kicks,drift,moved,"
+              "wall_seconds\n",
+              out_path.string());
   const std::atomic<bool>* stop = stop_on_signals();
 
   int broke = 0, done = 0;
@@ -311,10 +313,11 @@ int clog_survival_command(const std::vector<std::string>& args) {
       }
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(out, "%d,%d,%llu,%zu,%d,%d,%s,%.17g,%ld,%.6g,%.6g,%.3f\n", c.index, trial,
-                   static_cast<unsigned long long>(seed), c.arch.size(), c.n_added, c.weak ? 1 : 0,
-                   t.outcome.c_str(), t.time, t.kicks, t.drift, moved, wall);
-      std::fflush(out);
+      char row[256];
+      std::snprintf(row, sizeof row, "%d,%d,%llu,%zu,%d,%d,%s,%.17g,%ld,%.6g,%.6g,%.3f\n", c.index,
+                    trial, static_cast<unsigned long long>(seed), c.arch.size(), c.n_added,
+                    c.weak ? 1 : 0, t.outcome.c_str(), t.time, t.kicks, t.drift, moved, wall);
+      append_line(out, row, out_path.string());
       ++done;
       broke += t.outcome == "broke";
       std::cout << engine_name << " arch " << c.index << " trial " << trial << ": " << t.outcome
