@@ -449,6 +449,12 @@ inline double EdmdEngine::disk_disk_dt(const Disk& d, const Disk& o) const {
                   : geometry::disk_disk_time(dr, d.vel - velocity_at(o, time_), sigma);
 }
 
+// The earliest candidate wins; between equal times, the first in the order neighbours (cell
+// order), walls, corners, cell boundaries, exit line (its rank). The quartics (a sleeping
+// neighbour, a corner) are the expensive candidates: they are evaluated last, nearest first, with
+// the earliest time found so far as their horizon (geometry::disk_point_time skips one that cannot
+// be reached by then), and their rank keeps the tie-breaking, hence the event, what the plain
+// order gives.
 void EdmdEngine::predict(int i) {
   Disk& d = disks_[i];
   ++predictions_;
@@ -461,20 +467,41 @@ void EdmdEngine::predict(int i) {
   best.disk = i;
   best.disk_count = d.count;
   double best_dt = geometry::kNever;
-  auto consider = [&](double dt, EventKind kind, int other, std::uint64_t other_count) {
+  int best_rank = -1;
+  int rank = 0;
+  auto consider_ranked = [&](double dt, int r, EventKind kind, int other,
+                             std::uint64_t other_count) {
     if (std::isnan(dt) || dt < 0.0) bad_kernel_time(dt, kind, i, other, time_);
-    if (dt < best_dt) {
+    if (dt < best_dt || (dt == best_dt && r < best_rank)) {
       best_dt = dt;
+      best_rank = r;
       best.kind = kind;
       best.other = other;
       best.other_count = other_count;
     }
   };
+  auto consider = [&](double dt, EventKind kind, int other, std::uint64_t other_count) {
+    consider_ranked(dt, rank++, kind, other, other_count);
+  };
+  struct Quartic {
+    Vec2 point;    // the sleeper's centre (its image nearest to the disk) or the corner
+    double sigma;  // contact distance
+    double gap;    // centre distance minus contact distance now
+    int rank;
+    EventKind kind;
+    int other;
+  };
+  boost::container::small_vector<Quartic, 32> quartics;
 
   const Vec2 p = d.pos, v = d.vel;
   for_neighbour_disks(d.cell, [&](int j) {
-    if (j != i) {
-      const Disk& o = disks_[j];
+    if (j == i) return;
+    const Disk& o = disks_[j];
+    if (o.asleep) {
+      const Vec2 dr = min_image(p - o.pos);
+      const double sigma = d.radius + o.radius;
+      quartics.push_back({p - dr, sigma, dr.norm() - sigma, rank++, EventKind::kDiskDisk, j});
+    } else {
       consider(disk_disk_dt(d, o), EventKind::kDiskDisk, j, o.count);
     }
   });
@@ -485,7 +512,8 @@ void EdmdEngine::predict(int i) {
         consider(contact_dt(i, EventKind::kDiskWall, w), EventKind::kDiskWall, w, 0);
     for (int k : c.corners)
       if (corners_[k].live_walls > 0)
-        consider(contact_dt(i, EventKind::kDiskCorner, k), EventKind::kDiskCorner, k, 0);
+        quartics.push_back({corners_[k].p, d.radius, (p - corners_[k].p).norm() - d.radius, rank++,
+                            EventKind::kDiskCorner, k});
   }
 
   // Cell boundaries: leave through each (directed crossings, see contact_time.hpp).
@@ -511,6 +539,15 @@ void EdmdEngine::predict(int i) {
     else
       consider(geometry::crossing_time_directed(p.y(), v.y(), gravity_.y(), exit_y_, -1),
                EventKind::kExit, -1, 0);
+  }
+
+  std::sort(quartics.begin(), quartics.end(), [](const Quartic& a, const Quartic& b) {
+    return a.gap < b.gap || (a.gap == b.gap && a.rank < b.rank);
+  });
+  for (const Quartic& q : quartics) {
+    const double dt = geometry::disk_point_time(p, v, gravity_, q.sigma, q.point, best_dt);
+    consider_ranked(dt, q.rank, q.kind, q.other,
+                    q.kind == EventKind::kDiskDisk ? disks_[q.other].count : 0);
   }
 
   best.time = time_ + best_dt;  // +inf if nothing

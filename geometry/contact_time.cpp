@@ -143,8 +143,17 @@ double disk_segment_time(const Vec2& p, const Vec2& v, const Vec2& g, double rad
   return t + 0.0;
 }
 
-double disk_point_time(const Vec2& p, const Vec2& v, const Vec2& g, double radius, const Vec2& c) {
+double disk_point_time(const Vec2& p, const Vec2& v, const Vec2& g, double radius, const Vec2& c,
+                       double horizon) {
   const Vec2 D = p - c;
+  if (horizon < kNever) {
+    // |q(t)| >= |D| - (|v| t + |g| t^2/2): no contact on [0, horizon] if the gap exceeds that
+    // reach. The margin keeps round-off in the search below from finding a root <= horizon
+    // where the exact gap stays positive.
+    const double dist = D.norm();
+    const double reach = horizon * (v.norm() + 0.5 * horizon * g.norm());
+    if (dist - radius > reach + 1e-9 * (dist + radius + reach)) return kNever;
+  }
   if (g.squaredNorm() == 0.0) {
     // Straight-line motion (or |g| so small that |g|^2 underflows): the disk-disk quadratic.
     return disk_disk_time(D, v, radius);

@@ -90,7 +90,14 @@ double disk_segment_time(const Vec2& p, const Vec2& v, const Vec2& g, double rad
 
 /// A disk (centre p + v t + g t^2/2, radius) against a point c (a wall's end, a corner):
 /// |p(t) - c| = radius and approaching. Same conventions as disk_segment_time.
-double disk_point_time(const Vec2& p, const Vec2& v, const Vec2& g, double radius, const Vec2& c);
+///
+/// `horizon` (>= 0): the caller needs only events at times <= horizon. When the disk provably
+/// cannot reach the point by then (its gap exceeds the distance |v| h + |g| h^2/2 it can travel in
+/// h = horizon, by a margin of 1e-9 of the lengths involved) the quartic is skipped and kNever
+/// returned. Any event that is returned is the one the full search returns, bit for bit, so a
+/// caller that keeps the earliest candidate gets the same result with or without the horizon.
+double disk_point_time(const Vec2& p, const Vec2& v, const Vec2& g, double radius, const Vec2& c,
+                       double horizon = kNever);
 
 /// 1D: x(t) = x0 + v t + a t^2/2. The earliest t > 0 (strictly) at which x(t) == x_line while
 /// moving across it (a tangency is not a crossing). If x0 == x_line exactly and the motion moves

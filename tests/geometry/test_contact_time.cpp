@@ -347,6 +347,44 @@ TEST(DiskPoint, RandomizedAtContactRecedingIsNotZero) {
   }
 }
 
+TEST(DiskPoint, HorizonSkipsOnlyWhatCannotHappenBeforeIt) {
+  // The engine keeps the earliest candidate, so a horizon may turn a later event into kNever but
+  // must return every event at or before it bit for bit, and must skip some. Horizons are drawn
+  // around each case's own event time (0.5 to 1.5 of it, and exactly it), in a resting packing's
+  // scale (gaps 0 to 2 cm, speeds to 0.1 m/s) and a falling disk's (0.3 m, 1.5 m/s).
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int events = 0, skipped = 0, kept_beyond = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double r = 0.065 + 0.03 * u(rng);
+    const bool packing = i % 2 == 0;
+    const double a = 3.14159265358979 * u(rng);
+    const Vec2 n(std::cos(a), std::sin(a));
+    const Vec2 c(u(rng), u(rng));
+    const Vec2 p = c + (r + (packing ? 0.01 * (1.0 + u(rng)) : 0.3 * std::abs(u(rng)))) * n;
+    const Vec2 v = (packing ? 0.1 : 1.5) * Vec2(u(rng), u(rng));
+    const double full = disk_point_time(p, v, kGravity, r, c);
+    if (full == kNever) continue;
+    ++events;
+    for (const double f : {0.5, 0.9, 0.999999, 1.0, 1.000001, 1.1, 1.5}) {
+      const double h = f * full;
+      const double t = disk_point_time(p, v, kGravity, r, c, h);
+      if (full <= h) {
+        EXPECT_EQ(t, full) << "case " << i << " horizon " << f;
+      } else if (t == kNever) {
+        ++skipped;
+      } else {
+        EXPECT_EQ(t, full) << "case " << i << " horizon " << f;
+        ++kept_beyond;
+      }
+    }
+    EXPECT_EQ(disk_point_time(p, v, kGravity, r, c, kNever), full);
+  }
+  EXPECT_GT(events, 500);
+  EXPECT_GT(skipped, events);  // most horizons before the event are skipped...
+  EXPECT_GT(kept_beyond, 0);   // ...but not those it cannot rule out (near the event)
+}
+
 // ---------------------------------------------------------------------------------------------
 // crossing_time
 
