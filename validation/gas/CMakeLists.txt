@@ -30,6 +30,9 @@ if(CLOGSIM_BENCHMARKS)
   add_executable(gas_benchmark gas_benchmark.cpp)
   target_link_libraries(gas_benchmark PRIVATE clogsim_gas clogsim_box2d Boost::program_options
                                               Threads::Threads)
+  # event_profile: events of the experiment by time since the last kick and by awake disks.
+  add_executable(event_profile event_profile.cpp)
+  target_link_libraries(event_profile PRIVATE clogsim_cli)
   if(CLOGSIM_TESTS)
     add_test(NAME gas_benchmark COMMAND gas_benchmark)
     set_tests_properties(gas_benchmark PROPERTIES LABELS benchmark TIMEOUT 1800)
