@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -22,6 +23,12 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 /// Append one complete line to `f` in one write and flush it, so that a kill leaves only complete
 /// lines behind; throws std::runtime_error naming `where` on a write error.
 void append_line(std::FILE* f, const std::string& line, const std::string& where);
+
+/// A FILE closed when it goes out of scope, also when an exception leaves the scope.
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using UniqueFile = std::unique_ptr<std::FILE, FileCloser>;
 
 /// Create `dir` (and parents) and check it can be written; throws SettingsError naming `key`.
 void prepare_output_folder(const std::filesystem::path& dir, const std::string& key);

@@ -272,8 +272,9 @@ int clog_survival_command(const std::vector<std::string>& args) {
   const std::string& engine_name = config.run.engine;
   const fs::path out_path = vm.count("out") ? fs::path(vm["out"].as<std::string>())
                                             : dir / ("clog-survival-" + engine_name + ".csv");
-  std::FILE* out = std::fopen(out_path.c_str(), "w");
-  if (!out) throw SettingsError("cannot write " + out_path.string());
+  const UniqueFile file(std::fopen(out_path.c_str(), "w"));
+  if (!file) throw SettingsError("cannot write " + out_path.string());
+  std::FILE* out = file.get();  // closed by `file` on every way out, errors included
   append_line(out,
               "arch,trial,kick_seed,arch_disks,n_added,weak,outcome,time,kicks,drift,moved,"
               "wall_seconds\n",
@@ -295,7 +296,6 @@ int clog_survival_command(const std::vector<std::string>& args) {
       try {
         engine = make_engine(engine_name, config, scene);
       } catch (const std::invalid_argument& e) {
-        std::fclose(out);
         throw SettingsError("the " + engine_name + " engine cannot start from the clog of arch " +
                             std::to_string(c.index) + ": " + e.what() +
                             (vm.count("separate") ? "" : " (--separate pushes such disks apart)"));
@@ -306,7 +306,6 @@ int clog_survival_command(const std::vector<std::string>& args) {
       const auto start = std::chrono::steady_clock::now();
       const Trial t = kick_clog(*engine, es, c, seed, until, *stop);
       if (t.outcome == "interrupted") {
-        std::fclose(out);
         std::cerr << "clogsim clog-survival: interrupted; " << done << " trials are in "
                   << out_path.string() << "\n";
         return 130;
@@ -324,7 +323,6 @@ int clog_survival_command(const std::vector<std::string>& args) {
                 << " at t = " << t.time << " s (" << wall << " s wall)" << std::endl;
     }
   }
-  std::fclose(out);
   std::cout << engine_name << ": " << broke << " of " << done << " clogged states broke within "
             << until << " s of kicks -> " << out_path.string() << "\n";
   return 0;
