@@ -1,3 +1,4 @@
 target_sources(clogsim_lib PRIVATE)
 target_sources(clogsim_lib PRIVATE collision_rule.cpp)
-target_sources(clogsim_lib PRIVATE edmd_settings.cpp event_queue.cpp edmd_engine.cpp)
+target_sources(clogsim_lib PRIVATE edmd_settings.cpp event_queue.cpp edmd_engine.cpp
+                                   edmd_checkpoint.cpp)

@@ -1,0 +1,198 @@
+// Save and restore the event-driven engine's state (EdmdEngine::save_state, restore_state), so
+// that a long run can stop and continue in another process with the same events, bit for bit.
+//
+// What is saved is everything the event loop reads: every disk's state at its own update time
+// (lazy streaming: positions are not advanced to a common time, which would round them
+// differently), its collision counter and sleep flag, the cell lists in their order (the order of
+// the neighbour scan breaks ties between equal event times), the live walls and corners, the event
+// of every queue slot, the stall guard, the counters and the pressure sums. The heap itself is
+// rebuilt from the slots: its order is the total order (time, slot), so any heap built from the
+// same events has the same top at every step. The scratch marks of the sleep groups are not
+// saved: a mark only counts when it equals the current stamp, which is saved, and every use starts
+// with a fresh stamp.
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "events/edmd_engine.hpp"
+
+namespace clogsim {
+
+namespace {
+
+constexpr int kStateVersion = 1;
+
+nlohmann::json vec(const Vec2& v) {
+  return nlohmann::json::array({v.x(), v.y()});
+}
+Vec2 vec(const nlohmann::json& j) {
+  return Vec2(j.at(0).get<double>(), j.at(1).get<double>());
+}
+
+nlohmann::json time_json(double t) {  // +inf (an empty slot) as null: JSON has no infinity
+  return t == std::numeric_limits<double>::infinity() ? nlohmann::json() : nlohmann::json(t);
+}
+double time_of(const nlohmann::json& j) {
+  return j.is_null() ? std::numeric_limits<double>::infinity() : j.get<double>();
+}
+
+nlohmann::json event_json(const Event& e) {
+  return {time_json(e.time), static_cast<int>(e.kind), e.disk, e.other, e.disk_count,
+          e.other_count};
+}
+Event event_of(const nlohmann::json& j) {
+  Event e;
+  e.time = time_of(j.at(0));
+  const int kind = j.at(1).get<int>();
+  if (kind < 0 || kind >= kNumEventKinds)
+    throw std::invalid_argument("EdmdEngine::restore_state: unknown event kind " +
+                                std::to_string(kind));
+  e.kind = static_cast<EventKind>(kind);
+  e.disk = j.at(2).get<int>();
+  e.other = j.at(3).get<int>();
+  e.disk_count = j.at(4).get<std::uint64_t>();
+  e.other_count = j.at(5).get<std::uint64_t>();
+  return e;
+}
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+}  // namespace
+
+nlohmann::json EdmdEngine::save_state() const {
+  nlohmann::json disks = nlohmann::json::array();
+  for (const Disk& d : disks_)
+    disks.push_back({{"pos", vec(d.pos)},
+                     {"vel", vec(d.vel)},
+                     {"t", d.t},
+                     {"radius", d.radius},
+                     {"mass", d.mass},
+                     {"count", d.count},
+                     {"next", d.next},
+                     {"prev", d.prev},
+                     {"cell", d.cell},
+                     {"asleep", d.asleep},
+                     {"reported", d.reported},
+                     {"instant_hits", d.instant_hits},
+                     {"angle", d.angle},
+                     {"omega", d.omega},
+                     {"inv_mass", d.inv_mass},
+                     {"inv_inertia", d.inv_inertia},
+                     {"last_collision", d.last_collision},
+                     {"last_lift", d.last_lift}});
+  nlohmann::json events = nlohmann::json::array();
+  for (int id = 0; id < queue_.size(); ++id) events.push_back(event_json(queue_.event(id)));
+  nlohmann::json recent = nlohmann::json::array();
+  for (const Event& e : recent_) recent.push_back(event_json(e));
+  nlohmann::json live_walls = nlohmann::json::array();
+  for (bool live : wall_live_) live_walls.push_back(live);
+  nlohmann::json corners = nlohmann::json::array();
+  for (const Corner& c : corners_) corners.push_back(c.live_walls);
+  nlohmann::json executed = nlohmann::json::array();
+  for (long long n : executed_) executed.push_back(n);
+  return {{"version", kStateVersion},
+          {"settings", settings()},
+          {"time", time_},
+          {"disks", disks},
+          {"heads", heads_},
+          {"wall_live", live_walls},
+          {"corner_live_walls", corners},
+          {"events", events},
+          {"stamp", stamp_},
+          {"lift_disk", lift_disk_},
+          {"lift_delta", vec(lift_delta_)},
+          {"stall_mark", stall_mark_},
+          {"stall_count", stall_count_},
+          {"recent", recent},
+          {"recent_count", recent_count_},
+          {"virial", virial_},
+          {"kinetic_integral", kinetic_integral_},
+          {"executed", executed},
+          {"other_counters",
+           {stale_, rejected_, predictions_, sleeps_, wakes_, lifts_, elastic_tc_, kicks_, nudges_,
+            jams_, forced_sleeps_}}};
+}
+
+void EdmdEngine::restore_state(const nlohmann::json& s) {
+  auto refuse = [](const std::string& what) {
+    throw std::invalid_argument("EdmdEngine::restore_state: " + what);
+  };
+  try {
+    if (s.at("version").get<int>() != kStateVersion)
+      refuse("state version " + s.at("version").dump() + ", this engine reads version " +
+             std::to_string(kStateVersion));
+    if (s.at("settings") != settings())
+      refuse("the state was saved with other engine settings: " + s.at("settings").dump());
+    const nlohmann::json& disks = s.at("disks");
+    if (disks.size() != disks_.size())
+      refuse("the state has " + std::to_string(disks.size()) + " disks, the scene " +
+             std::to_string(disks_.size()));
+    if (s.at("heads").size() != heads_.size() || s.at("wall_live").size() != wall_live_.size() ||
+        s.at("corner_live_walls").size() != corners_.size() ||
+        s.at("events").size() != static_cast<std::size_t>(queue_.size()))
+      refuse("the state's cell grid, walls or corners are not this scene's");
+    std::vector<Disk> restored = disks_;
+    for (std::size_t i = 0; i < restored.size(); ++i) {
+      const nlohmann::json& j = disks[i];
+      Disk& d = restored[i];
+      if (!same_bits(j.at("radius").get<double>(), d.radius) ||
+          !same_bits(j.at("mass").get<double>(), d.mass))
+        refuse("disk " + std::to_string(i) + " has another radius or mass than in the scene");
+      d.pos = vec(j.at("pos"));
+      d.vel = vec(j.at("vel"));
+      d.t = j.at("t").get<double>();
+      d.count = j.at("count").get<std::uint64_t>();
+      d.next = j.at("next").get<int>();
+      d.prev = j.at("prev").get<int>();
+      d.cell = j.at("cell").get<int>();
+      d.asleep = j.at("asleep").get<bool>();
+      d.reported = j.at("reported").get<bool>();
+      d.instant_hits = j.at("instant_hits").get<int>();
+      d.angle = j.at("angle").get<double>();
+      d.omega = j.at("omega").get<double>();
+      d.inv_mass = j.at("inv_mass").get<double>();
+      d.inv_inertia = j.at("inv_inertia").get<double>();
+      d.last_collision = j.at("last_collision").get<double>();
+      d.last_lift = j.at("last_lift").get<double>();
+      if (d.cell < 0 || d.cell >= static_cast<int>(heads_.size()))
+        refuse("disk " + std::to_string(i) + " is in no cell of this grid");
+    }
+    EventQueue queue(static_cast<int>(disks_.size()));
+    for (int id = 0; id < queue.size(); ++id) queue.set(id, event_of(s.at("events")[id]));
+    std::array<Event, kRecentEvents> recent{};
+    for (int k = 0; k < kRecentEvents; ++k) recent[k] = event_of(s.at("recent").at(k));
+
+    // Everything read: now replace the state.
+    disks_ = std::move(restored);
+    heads_ = s.at("heads").get<std::vector<int>>();
+    for (std::size_t w = 0; w < wall_live_.size(); ++w)
+      wall_live_[w] = s.at("wall_live")[w].get<bool>();
+    for (std::size_t c = 0; c < corners_.size(); ++c)
+      corners_[c].live_walls = s.at("corner_live_walls")[c].get<int>();
+    queue_ = std::move(queue);
+    time_ = s.at("time").get<double>();
+    std::fill(mark_.begin(), mark_.end(), 0);
+    stamp_ = s.at("stamp").get<std::uint64_t>();
+    lift_disk_ = s.at("lift_disk").get<int>();
+    lift_delta_ = vec(s.at("lift_delta"));
+    stall_mark_ = s.at("stall_mark").get<double>();
+    stall_count_ = s.at("stall_count").get<long long>();
+    recent_ = recent;
+    recent_count_ = s.at("recent_count").get<long long>();
+    virial_ = s.at("virial").get<double>();
+    kinetic_integral_ = s.at("kinetic_integral").get<double>();
+    for (int k = 0; k < kNumEventKinds; ++k) executed_[k] = s.at("executed").at(k).get<long long>();
+    const nlohmann::json& c = s.at("other_counters");
+    long long* counters[] = {&stale_,  &rejected_, &predictions_,  &sleeps_,
+                             &wakes_,  &lifts_,    &elastic_tc_,   &kicks_,
+                             &nudges_, &jams_,     &forced_sleeps_};
+    for (std::size_t k = 0; k < std::size(counters); ++k) *counters[k] = c.at(k).get<long long>();
+  } catch (const nlohmann::json::exception& e) {
+    refuse(std::string("the state is incomplete or malformed: ") + e.what());
+  }
+}
+
+}  // namespace clogsim

@@ -1,0 +1,109 @@
+// EdmdEngine::save_state / restore_state: a run stopped, saved (through CBOR, as a file would hold
+// it), restored into a fresh engine built from the same scene, and continued must give the same
+// events and states, bit for bit, as the run that never stopped; a state that does not fit the
+// engine is refused with a sentence.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "events/edmd_engine.hpp"
+#include "tests/events/edmd_test_scenes.hpp"
+
+namespace clogsim {
+namespace {
+
+constexpr int kN = 30;
+
+// Settle, kick three times, open the lid, run on: sleeping, waking, lifts, exits and the TC
+// model all happen. `stop_at`: the step after which the engine is saved and replaced.
+std::unique_ptr<EdmdEngine> run(const Scene& s, const EdmdSettings& set, int stop_at) {
+  auto eng = std::make_unique<EdmdEngine>(s, set);
+  std::mt19937_64 rng(7);
+  for (int step = 0; step < 7; ++step) {
+    if (step == 0) eng->advance(1.0);
+    if (step >= 1 && step <= 3) {
+      eng->apply_impulses(test::paper_kick(kN, rng));
+      eng->advance(eng->time() + 0.1);
+    }
+    if (step == 4) eng->remove_wall(SiloShape::kLid);
+    if (step >= 4) {
+      const std::vector<int> exits = eng->advance(eng->time() + 0.1);
+      for (int id : exits) eng->place_disk(id, Vec2(0.0, 1.0 + 0.14 * id));
+    }
+    if (step == stop_at) {
+      const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(eng->save_state());
+      eng = std::make_unique<EdmdEngine>(s, set);
+      eng->restore_state(nlohmann::json::from_cbor(bytes));
+    }
+  }
+  return eng;
+}
+
+TEST(EdmdCheckpoint, RestoredRunContinuesBitForBit) {
+  const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
+  EdmdSettings set;
+  const auto whole = run(s, set, -1);
+  EXPECT_GT(whole->counters()["sleeps"].get<long long>(), 0);
+  EXPECT_GT(whole->counters()["elastic_tc"].get<long long>(), 0);
+  for (int stop_at : {2, 5}) {  // among sleeping kicked disks; after the opening
+    const auto resumed = run(s, set, stop_at);
+    EXPECT_EQ(resumed->counters().dump(), whole->counters().dump()) << "stopped after " << stop_at;
+    EXPECT_EQ(resumed->time(), whole->time());
+    for (int i = 0; i < kN; ++i) {
+      const DiskState a = whole->state(i), b = resumed->state(i);
+      EXPECT_EQ(a.position, b.position) << i << ", stopped after " << stop_at;
+      EXPECT_EQ(a.velocity, b.velocity) << i;
+      EXPECT_EQ(a.angle, b.angle) << i;
+      EXPECT_EQ(a.omega, b.omega) << i;
+      EXPECT_EQ(whole->asleep(i), resumed->asleep(i)) << i;
+    }
+    EXPECT_EQ(resumed->save_state(), whole->save_state()) << "stopped after " << stop_at;
+  }
+}
+
+std::string refusal(const Scene& s, const EdmdSettings& set, const nlohmann::json& state) {
+  EdmdEngine eng(s, set);
+  try {
+    eng.restore_state(state);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
+  const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
+  EdmdSettings set;
+  EdmdEngine eng(s, set);
+  eng.advance(0.2);
+  const nlohmann::json state = eng.save_state();
+
+  EdmdSettings other = set;
+  other.tc = 1e-6;
+  EXPECT_NE(refusal(s, other, state).find("other engine settings"), std::string::npos);
+  EXPECT_NE(refusal(test::silo_scene(kN - 1, 0.3, 0.3, 3), set, state)
+                .find("the state has 30 disks, the scene 29"),
+            std::string::npos);
+  Scene bigger = s;
+  bigger.disks[4].radius *= 1.01;
+  EXPECT_NE(refusal(bigger, set, state).find("disk 4 has another radius"), std::string::npos);
+  nlohmann::json cut = state;
+  cut.erase("events");
+  EXPECT_NE(refusal(s, set, cut).find("incomplete or malformed"), std::string::npos);
+  nlohmann::json wrong = state;
+  wrong["version"] = 99;
+  EXPECT_NE(refusal(s, set, wrong).find("version 99"), std::string::npos);
+  // A refused state leaves the engine as it was.
+  EdmdEngine fresh(s, set);
+  const nlohmann::json before = fresh.save_state();
+  nlohmann::json bad = state;
+  bad["disks"][kN - 1]["cell"] = -5;
+  EXPECT_THROW(fresh.restore_state(bad), std::invalid_argument);
+  EXPECT_EQ(fresh.save_state(), before);
+}
+
+}  // namespace
+}  // namespace clogsim
