@@ -46,6 +46,56 @@ void Experiment::reinject(Engine& engine, int id) {
                                              settings_.reinjection_tries, rng));
 }
 
+nlohmann::json to_json(const ExperimentState& s) {
+  const ExperimentResult& r = s.result;
+  return {{"t0", s.t0},
+          {"next_kick", s.next_kick},
+          {"next_report", s.next_report},
+          {"next_frame", s.next_frame},
+          {"last_exit", s.last_exit},
+          {"reinjections", s.reinjections},
+          {"result",
+           {{"duration", r.duration},
+            {"exits_original", r.exits_original},
+            {"exits_added", r.exits_added},
+            {"arches_removed", r.arches_removed},
+            {"arches_not_found", r.arches_not_found},
+            {"added_in_arches", r.added_in_arches},
+            {"kicks", r.kicks},
+            {"kinetic_energy_at_opening", r.kinetic_energy_at_opening},
+            {"escapes", r.escapes},
+            {"max_overlap", r.max_overlap},
+            {"max_outside", r.max_outside}}}};
+}
+
+ExperimentState experiment_state_from_json(const nlohmann::json& j) {
+  try {
+    ExperimentState s;
+    s.t0 = j.at("t0").get<double>();
+    s.next_kick = j.at("next_kick").get<long>();
+    s.next_report = j.at("next_report").get<long>();
+    s.next_frame = j.at("next_frame").get<long>();
+    s.last_exit = j.at("last_exit").get<double>();
+    s.reinjections = j.at("reinjections").get<long>();
+    const nlohmann::json& r = j.at("result");
+    ExperimentResult& res = s.result;
+    res.duration = r.at("duration").get<double>();
+    res.exits_original = r.at("exits_original").get<long>();
+    res.exits_added = r.at("exits_added").get<long>();
+    res.arches_removed = r.at("arches_removed").get<long>();
+    res.arches_not_found = r.at("arches_not_found").get<long>();
+    res.added_in_arches = r.at("added_in_arches").get<long>();
+    res.kicks = r.at("kicks").get<long>();
+    res.kinetic_energy_at_opening = r.at("kinetic_energy_at_opening").get<double>();
+    res.escapes = r.at("escapes").get<long>();
+    res.max_overlap = r.at("max_overlap").get<double>();
+    res.max_outside = r.at("max_outside").get<int>();
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("experiment state: ") + e.what());
+  }
+}
+
 ExperimentResult Experiment::run(Engine& engine, double duration, ExperimentObserver& observer,
                                  const std::atomic<bool>* stop, double frame_interval) {
   ExperimentResult res;
@@ -71,14 +121,35 @@ ExperimentResult Experiment::run(Engine& engine, double duration, ExperimentObse
         0.5 * p.mass * s.velocity.squaredNorm() + 0.5 * p.inertia * s.omega * s.omega;
   }
   engine.remove_wall(SiloShape::kLid);
-  const double t0 = engine.time();
-  const double t_end = t0 + duration;
-  long next_kick = 1;
-  long next_report = 1;
-  long next_frame = 1;
-  const double kNoFrame = std::numeric_limits<double>::infinity();
+  ExperimentState state;
+  state.t0 = engine.time();
+  state.last_exit = state.t0;  // the clog clock
+  state.result = res;
+  state.reinjections = reinjections_;
   if (frame_interval > 0.0) observer.on_frame(0.0, states(engine));
-  double last_exit = t0;  // the clog clock
+  return discharge(engine, state, duration, observer, stop, frame_interval);
+}
+
+ExperimentResult Experiment::resume(Engine& engine, const ExperimentState& state, double duration,
+                                    ExperimentObserver& observer, const std::atomic<bool>* stop,
+                                    double frame_interval) {
+  engine.set_stop_flag(stop);
+  return discharge(engine, state, duration, observer, stop, frame_interval);
+}
+
+ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, double duration,
+                                       ExperimentObserver& observer, const std::atomic<bool>* stop,
+                                       double frame_interval) {
+  auto stopped = [&] { return stop && stop->load(); };
+  reinjections_ = state.reinjections;
+  ExperimentResult& res = state.result;
+  const double t0 = state.t0;
+  const double t_end = t0 + duration;
+  long& next_kick = state.next_kick;
+  long& next_report = state.next_report;
+  long& next_frame = state.next_frame;
+  double& last_exit = state.last_exit;
+  const double kNoFrame = std::numeric_limits<double>::infinity();
   auto check_integrity = [&](const std::vector<Vec2>& at) {
     res.max_overlap = std::max(res.max_overlap, deepest_overlap(at, radii_));
     res.max_outside = std::max(res.max_outside, disks_outside(settings_.silo, at));
@@ -151,6 +222,8 @@ ExperimentResult Experiment::run(Engine& engine, double duration, ExperimentObse
       check_integrity(positions(engine));
       progress(t);
       ++next_report;
+      state.reinjections = reinjections_;
+      observer.on_checkpoint(state);
     }
   }
   res.duration = engine.time() - t0;

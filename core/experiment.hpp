@@ -42,6 +42,8 @@ struct ExperimentProgress {
   long arches_removed;
 };
 
+struct ExperimentState;
+
 class ExperimentObserver {
  public:
   virtual ~ExperimentObserver() = default;
@@ -52,6 +54,9 @@ class ExperimentObserver {
   /// Called at the opening and every frame interval after it (if frames are asked for), with the
   /// state of every disk at that instant.
   virtual void on_frame(double /*time*/, const std::vector<DiskState>& /*disks*/) {}
+  /// Called every simulated second of the discharge, after on_progress, between two engine
+  /// advances: `state` and the engine's own state there are what Experiment::resume needs.
+  virtual void on_checkpoint(const ExperimentState& /*state*/) {}
 };
 
 struct ExperimentResult {
@@ -73,6 +78,23 @@ struct ExperimentResult {
   bool interrupted = false;
 };
 
+/// The protocol's own state between two engine advances of the discharge (the clocks of the
+/// kicks, reports, frames and clogs, the re-injection counter, the result so far). With the
+/// engine's state (EdmdEngine::save_state) it is all that a run needs to continue.
+struct ExperimentState {
+  double t0 = 0.0;         ///< engine time of the opening [s]
+  long next_kick = 1;      ///< the next kick is at t0 + next_kick * kick_period
+  long next_report = 1;    ///< the next report at t0 + next_report seconds
+  long next_frame = 1;     ///< the next frame at t0 + next_frame * frame interval
+  double last_exit = 0.0;  ///< engine time the clog clock runs from [s]
+  long reinjections = 0;   ///< disks re-injected so far (index of the re-injection stream)
+  ExperimentResult result;
+};
+
+nlohmann::json to_json(const ExperimentState& s);
+/// Throws std::invalid_argument naming a missing or malformed field.
+ExperimentState experiment_state_from_json(const nlohmann::json& j);
+
 class Experiment {
  public:
   /// Throws SettingsError if the settings are inconsistent or the disks do not fit.
@@ -89,6 +111,14 @@ class Experiment {
   ExperimentResult run(Engine& engine, double duration, ExperimentObserver& observer,
                        const std::atomic<bool>* stop = nullptr, double frame_interval = 0.0);
 
+  /// Continues a run from `state` (from ExperimentObserver::on_checkpoint) on `engine`, built
+  /// from scene() and restored to the engine state saved at the same instant; `duration` is the
+  /// whole discharge, as given to run(). The same exits, arches, frames and result follow as in
+  /// the run that was not stopped.
+  ExperimentResult resume(Engine& engine, const ExperimentState& state, double duration,
+                          ExperimentObserver& observer, const std::atomic<bool>* stop = nullptr,
+                          double frame_interval = 0.0);
+
   /// The impulses of kick number k (k = 1, 2, ...): one per disk, individual plus global.
   std::vector<Vec2> kick_impulses(long k) const;
 
@@ -96,6 +126,9 @@ class Experiment {
   std::vector<Vec2> positions(const Engine& engine) const;
   std::vector<DiskState> states(const Engine& engine) const;
   void reinject(Engine& engine, int id);
+  ExperimentResult discharge(Engine& engine, ExperimentState state, double duration,
+                             ExperimentObserver& observer, const std::atomic<bool>* stop,
+                             double frame_interval);
 
   ExperimentSettings settings_;
   std::uint64_t seed_;

@@ -1,0 +1,98 @@
+// Experiment::resume with EdmdEngine::restore_state: a run that is stopped at one of its
+// checkpoints (every simulated second) and continued in a fresh Experiment and engine gives the
+// exits, arch removals and result of the run that went on, bit for bit.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "core/experiment.hpp"
+#include "events/edmd_engine.hpp"
+
+namespace clogsim {
+namespace {
+
+struct Checkpoint {
+  nlohmann::json experiment;
+  std::vector<std::uint8_t> engine;  // CBOR, as a file would hold it
+};
+
+struct Recorder final : ExperimentObserver {
+  const EdmdEngine* engine = nullptr;
+  std::vector<ExitRecord> exits;
+  std::vector<ArchRecord> arches;
+  std::vector<Checkpoint> checkpoints;
+  void on_exit(const ExitRecord& e) override { exits.push_back(e); }
+  void on_arch(const ArchRecord& a) override { arches.push_back(a); }
+  void on_checkpoint(const ExperimentState& s) override {
+    checkpoints.push_back({to_json(s), nlohmann::json::to_cbor(engine->save_state())});
+  }
+};
+
+ExperimentSettings small_silo() {
+  ExperimentSettings s;
+  s.n_disks = 30;
+  s.mixing_ratio = 0.25;
+  s.settle_time = 0.5;
+  s.clog_time = 0.3;  // so that arches are removed within the run
+  return s;
+}
+
+void expect_same(const ExitRecord& a, const ExitRecord& b) {
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.id, b.id);
+}
+
+TEST(ExperimentResume, ContinuesFromACheckpointBitForBit) {
+  const double duration = 3.0;
+  Experiment ex(small_silo(), 11);
+  EdmdEngine engine(ex.scene(), EdmdSettings{});
+  Recorder whole;
+  whole.engine = &engine;
+  const ExperimentResult full = ex.run(engine, duration, whole);
+  ASSERT_EQ(whole.checkpoints.size(), 2u);  // at 1 and 2 s (none at the end)
+  EXPECT_GT(full.exits_original + full.exits_added, 10);
+  EXPECT_GT(full.arches_removed + full.arches_not_found, 0);
+
+  for (int k : {0, 1}) {  // continue from t = 1 s and from t = 2 s
+    const ExperimentState state = experiment_state_from_json(whole.checkpoints[k].experiment);
+    Experiment again(small_silo(), 11);
+    EdmdEngine restored(again.scene(), EdmdSettings{});
+    restored.restore_state(nlohmann::json::from_cbor(whole.checkpoints[k].engine));
+    Recorder rest;
+    rest.engine = &restored;
+    const ExperimentResult res = again.resume(restored, state, duration, rest);
+
+    const double t_stop = k + 1.0;
+    std::vector<ExitRecord> later;
+    for (const ExitRecord& e : whole.exits)
+      if (e.time > t_stop) later.push_back(e);
+    ASSERT_EQ(rest.exits.size(), later.size()) << "from " << t_stop << " s";
+    for (std::size_t i = 0; i < later.size(); ++i) expect_same(rest.exits[i], later[i]);
+    std::size_t arches_before = 0;
+    for (const ArchRecord& a : whole.arches) arches_before += a.time <= t_stop ? 1 : 0;
+    ASSERT_EQ(rest.arches.size(), whole.arches.size() - arches_before);
+    EXPECT_GT(rest.arches.size(), 0u);  // the removal (at 2.1 s) is redone after the stop
+    for (std::size_t i = 0; i < rest.arches.size(); ++i) {
+      EXPECT_EQ(rest.arches[i].index, whole.arches[arches_before + i].index);
+      EXPECT_EQ(rest.arches[i].disks, whole.arches[arches_before + i].disks);
+    }
+    EXPECT_EQ(to_json(ExperimentState{0, 0, 0, 0, 0, 0, res}),
+              to_json(ExperimentState{0, 0, 0, 0, 0, 0, full}));
+    EXPECT_EQ(restored.save_state(), engine.save_state());
+    ASSERT_EQ(rest.checkpoints.size(), whole.checkpoints.size() - (k + 1));
+    for (std::size_t i = 0; i < rest.checkpoints.size(); ++i)
+      EXPECT_EQ(rest.checkpoints[i].experiment, whole.checkpoints[k + 1 + i].experiment);
+  }
+}
+
+TEST(ExperimentResume, MalformedStateIsRefused) {
+  nlohmann::json j = to_json(ExperimentState{});
+  j.erase("last_exit");
+  EXPECT_THROW(experiment_state_from_json(j), std::invalid_argument);
+  const nlohmann::json ok = to_json(ExperimentState{});
+  EXPECT_EQ(to_json(experiment_state_from_json(ok)), ok);
+}
+
+}  // namespace
+}  // namespace clogsim
