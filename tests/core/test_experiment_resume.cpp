@@ -33,7 +33,7 @@ ExperimentSettings small_silo() {
   ExperimentSettings s;
   s.n_disks = 30;
   s.mixing_ratio = 0.25;
-  s.settle_time = 0.5;
+  s.settle_time = 0.2;
   s.clog_time = 0.3;  // so that arches are removed within the run
   return s;
 }
