@@ -11,6 +11,7 @@
 #include <atomic>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,15 @@ class Engine {
   /// before t_end with no exits (time() is where it stopped, a consistent state). Engines whose
   /// advance() is always short may ignore it.
   virtual void set_stop_flag(const std::atomic<bool>* stop) { (void)stop; }
+
+  /// The engine's whole state between two advances, to continue later in another process with
+  /// the same results (restore_state); null if this engine cannot do that.
+  virtual nlohmann::json save_state() const { return nullptr; }
+  /// Replace the state by one from save_state() of an engine built from the same scene and
+  /// settings; throws std::invalid_argument if it does not fit or the engine cannot restore.
+  virtual void restore_state(const nlohmann::json& /*state*/) {
+    throw std::invalid_argument("the " + name() + " engine cannot continue a saved run");
+  }
 };
 
 }  // namespace clogsim

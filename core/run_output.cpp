@@ -43,13 +43,14 @@ void prepare_output_folder(const std::filesystem::path& dir, const std::string& 
 }
 
 RunWriter::RunWriter(const std::filesystem::path& dir, const Experiment& experiment,
-                     std::function<nlohmann::json()> summary)
+                     std::function<nlohmann::json()> summary, bool append_to_files)
     : dir_(dir), experiment_(experiment), summary_(std::move(summary)) {
-  egress_ = std::fopen((dir_ / "egress.csv").c_str(), "w");
-  arches_ = std::fopen((dir_ / "arches.jsonl").c_str(), "w");
+  const char* mode = append_to_files ? "a" : "w";
+  egress_ = std::fopen((dir_ / "egress.csv").c_str(), mode);
+  arches_ = std::fopen((dir_ / "arches.jsonl").c_str(), mode);
   if (!egress_ || !arches_)
     throw std::runtime_error("cannot create output files in " + dir_.string());
-  append(egress_, "t,id,species\n");
+  if (!append_to_files) append(egress_, "t,id,species\n");
 }
 
 RunWriter::~RunWriter() {

@@ -36,8 +36,9 @@ void prepare_output_folder(const std::filesystem::path& dir, const std::string& 
 class RunWriter final : public ExperimentObserver {
  public:
   /// `summary` is called for each summary rewrite and returns the current summary object.
+  /// `append`: continue the files of a resumed run (no new header).
   RunWriter(const std::filesystem::path& dir, const Experiment& experiment,
-            std::function<nlohmann::json()> summary);
+            std::function<nlohmann::json()> summary, bool append = false);
   ~RunWriter() override;
 
   void on_exit(const ExitRecord& e) override;

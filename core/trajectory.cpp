@@ -160,9 +160,10 @@ std::string format_trajectory_frame(double time, const std::vector<DiskState>& s
   return out;
 }
 
-TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Experiment& experiment)
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path, const Experiment& experiment,
+                                   bool append)
     : path_(path), experiment_(experiment) {
-  file_ = std::fopen(path_.c_str(), "w");
+  file_ = std::fopen(path_.c_str(), append ? "a" : "w");
   if (!file_)
     throw std::runtime_error("cannot create " + path_.string() + ": " + std::strerror(errno));
 }

@@ -73,7 +73,9 @@ std::string format_trajectory_frame(double time, const std::vector<DiskState>& s
 /// Appends a frame to `path` (created or truncated at construction) at every on_frame.
 class TrajectoryWriter final : public ExperimentObserver {
  public:
-  TrajectoryWriter(const std::filesystem::path& path, const Experiment& experiment);
+  /// `append`: continue the file of a resumed run.
+  TrajectoryWriter(const std::filesystem::path& path, const Experiment& experiment,
+                   bool append = false);
   ~TrajectoryWriter() override;
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;

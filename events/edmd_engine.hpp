@@ -37,15 +37,15 @@ class EdmdEngine final : public Engine {
 
   /// Extra (EDMD only): whether disk `id` is asleep (frozen, see edmd_engine.cpp).
   bool asleep(int id) const { return disks_.at(id).asleep; }
-  /// Extra (EDMD only): the engine's whole state between two calls of advance() (every disk with
+  /// The engine's whole state between two calls of advance() (every disk with
   /// its own update time, the cell lists, the pending events, the counters), enough to continue
   /// bit for bit in another process (events/edmd_checkpoint.cpp). Doubles are JSON numbers, the
   /// infinite time of an empty queue slot is null; store it with nlohmann::json::to_cbor (exact
   /// doubles) rather than as JSON text.
-  nlohmann::json save_state() const;
+  nlohmann::json save_state() const override;
   /// Replace this engine's state by `state` from save_state() of an engine built from the same
   /// scene with the same settings; throws std::invalid_argument naming what does not match.
-  void restore_state(const nlohmann::json& state);
+  void restore_state(const nlohmann::json& state) override;
   /// Extra (EDMD only): kinetic + gravitational potential energy of all disks at time() [J],
   /// potential measured from y = 0 along -gravity.
   double energy() const;

@@ -5,7 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "core/experiment.hpp"
 #include "core/run_output.hpp"
@@ -22,6 +27,7 @@ class ProgressBar final : public ExperimentObserver {
   void on_exit(const ExitRecord& e) override { next_.on_exit(e); }
   void on_arch(const ArchRecord& a) override { next_.on_arch(a); }
   void on_frame(double t, const std::vector<DiskState>& d) override { next_.on_frame(t, d); }
+  void on_checkpoint(const ExperimentState& s) override { next_.on_checkpoint(s); }
   void on_progress(const ExperimentProgress& p) override {
     next_.on_progress(p);
     const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
@@ -41,6 +47,57 @@ class ProgressBar final : public ExperimentObserver {
   Clock::time_point start_;
 };
 
+namespace fs = std::filesystem;
+constexpr int kCheckpointVersion = 1;
+
+nlohmann::json read_checkpoint(const fs::path& dir) {
+  const fs::path path = dir / kCheckpointFile;
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw SettingsError(path.string() +
+                        " cannot be read: nothing to resume from (runs on the edmd engine write "
+                        "it every simulated second)");
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  try {
+    return nlohmann::json::from_cbor(bytes);
+  } catch (const nlohmann::json::exception& e) {
+    throw SettingsError(path.string() + " is damaged: " + e.what());
+  }
+}
+
+// Set the engine and the files of `dir` back to the checkpoint; returns the experiment's state.
+ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& settings,
+                                   Engine& engine, double& wall_before) {
+  const nlohmann::json cp = read_checkpoint(dir);
+  const std::string where = (dir / kCheckpointFile).string();
+  try {
+    if (cp.at("version").get<int>() != kCheckpointVersion)
+      throw SettingsError(where + " has version " + cp.at("version").dump() +
+                          ", this clogsim reads " + std::to_string(kCheckpointVersion));
+    if (cp.at("settings") != settings)
+      throw SettingsError(where + " was written with other settings than " +
+                          (dir / "config.ini").string());
+    const ExperimentState state = experiment_state_from_json(cp.at("experiment"));
+    engine.restore_state(cp.at("engine"));
+    wall_before = cp.at("wall_seconds").get<double>();
+    for (const auto& [name, size] : cp.at("files").items()) {
+      const fs::path file = dir / name;
+      const auto want = size.get<std::uintmax_t>();
+      std::error_code ec;
+      const auto have = fs::file_size(file, ec);
+      if (ec || have < want)
+        throw SettingsError(file.string() + " is shorter than at the checkpoint: cannot resume");
+      fs::resize_file(file, want);  // what was written after the checkpoint is redone
+    }
+    return state;
+  } catch (const nlohmann::json::exception& e) {
+    throw SettingsError(where + " is incomplete: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw SettingsError(where + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 nlohmann::json run_realization(const Configuration& config, const std::filesystem::path& dir,
@@ -48,13 +105,22 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
   Experiment experiment(config.experiment, config.run.seed);
   prepare_output_folder(dir, "run.out");
   auto engine = make_engine(config.run.engine, config, experiment.scene());
-  write_file_atomically(dir / "config.ini", "# clogsim " + std::string(kVersion) +
-                                                " resolved configuration\n" +
-                                                config.registry.to_ini());
+  const std::string ini = config.registry.to_ini();
+  // The settings a checkpoint belongs to: all but run.out, so that a folder can be moved.
+  nlohmann::json settings = config.registry.to_json();
+  settings["run"].erase("out");
+  ExperimentState resume_from;
+  double wall_before = 0.0;  // of the process(es) before a resume
+  if (options.resume)
+    resume_from = restore_checkpoint(dir, settings, *engine, wall_before);
+  else
+    write_file_atomically(dir / "config.ini",
+                          "# clogsim " + std::string(kVersion) + " resolved configuration\n" + ini);
 
   const auto start = std::chrono::steady_clock::now();
   auto wall = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   ExperimentResult result;
   bool complete = false;
@@ -99,7 +165,9 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
   struct Tracker final : ExperimentObserver {
     RunWriter& w;
     ExperimentProgress& last;
+    std::function<void(const ExperimentState&)> checkpoint;
     Tracker(RunWriter& w, ExperimentProgress& l) : w(w), last(l) {}
+    void on_checkpoint(const ExperimentState& s) override { checkpoint(s); }
     void on_exit(const ExitRecord& e) override { w.on_exit(e); }
     void on_arch(const ArchRecord& a) override { w.on_arch(a); }
     void on_progress(const ExperimentProgress& p) override {
@@ -113,22 +181,43 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
     ExperimentObserver* trajectory = nullptr;
     ExperimentObserver* extra = nullptr;
   };
-  RunWriter writer(dir, experiment, summary);
+  RunWriter writer(dir, experiment, summary, options.resume);
   Tracker tracker(writer, last);
   tracker.extra = options.frames;
   std::unique_ptr<TrajectoryWriter> trajectory;  // RUN_DIR/trajectory.xyz, if frames are asked for
   if (config.run.frames > 0.0) {
-    trajectory = std::make_unique<TrajectoryWriter>(dir / kTrajectoryFile, experiment);
+    trajectory =
+        std::make_unique<TrajectoryWriter>(dir / kTrajectoryFile, experiment, options.resume);
     tracker.trajectory = trajectory.get();
   }
+  // Every simulated second, if the engine can save its state: the engine, the experiment's
+  // clocks, how long each output file is then, and the configuration it belongs to.
+  tracker.checkpoint = [&](const ExperimentState& s) {
+    nlohmann::json engine_state = engine->save_state();
+    if (engine_state.is_null()) return;
+    nlohmann::json files = {{"egress.csv", fs::file_size(dir / "egress.csv")},
+                            {"arches.jsonl", fs::file_size(dir / "arches.jsonl")}};
+    if (trajectory) files[kTrajectoryFile] = fs::file_size(dir / kTrajectoryFile);
+    const nlohmann::json cp = {
+        {"version", kCheckpointVersion},     {"settings", settings}, {"experiment", to_json(s)},
+        {"engine", std::move(engine_state)}, {"files", files},       {"wall_seconds", wall()}};
+    const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
+    write_file_atomically(dir / kCheckpointFile, std::string(bytes.begin(), bytes.end()));
+  };
   ProgressBar bar(tracker);
   const bool show = options.progress_bar;
-  result = experiment.run(*engine, config.run.duration,
-                          show ? static_cast<ExperimentObserver&>(bar) : tracker, options.stop,
-                          config.run.frames);
+  ExperimentObserver& observer = show ? static_cast<ExperimentObserver&>(bar) : tracker;
+  result = options.resume ? experiment.resume(*engine, resume_from, config.run.duration, observer,
+                                              options.stop, config.run.frames)
+                          : experiment.run(*engine, config.run.duration, observer, options.stop,
+                                           config.run.frames);
   if (show) std::fprintf(stderr, "\n");
   complete = true;
   writer.write_summary();
+  if (!result.interrupted) {
+    std::error_code ec;
+    fs::remove(dir / kCheckpointFile, ec);  // a complete run needs none
+  }
   return summary();
 }
 

@@ -15,9 +15,17 @@ struct RealizationOptions {
   bool progress_bar = false;                ///< draw a progress bar on stderr
   const std::atomic<bool>* stop = nullptr;  ///< stop cleanly when this becomes true
   ExperimentObserver* frames = nullptr;     ///< receives the frames if run.frames > 0
+  /// Continue the run in the folder from its checkpoint.cbor (written every simulated second by
+  /// engines that can save their state, i.e. edmd) instead of starting it: the files are cut
+  /// back to that instant and continued, with the same results as a run that was not stopped.
+  bool resume = false;
 };
 
-/// Throws SettingsError for bad settings (before anything is written but the folder).
+/// The file a run's checkpoint is kept in, inside its folder (removed when the run completes).
+inline constexpr const char* kCheckpointFile = "checkpoint.cbor";
+
+/// Throws SettingsError for bad settings (before anything is written but the folder), and with
+/// `resume` for a checkpoint that is missing, damaged or of another configuration.
 nlohmann::json run_realization(const Configuration& config, const std::filesystem::path& dir,
                                const RealizationOptions& options);
 

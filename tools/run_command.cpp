@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 
 #include "core/version.hpp"
@@ -17,6 +18,8 @@
 namespace po = boost::program_options;
 
 namespace clogsim {
+
+namespace fs = std::filesystem;
 namespace {
 
 // Overlaps deeper than this fraction of the smaller radius are reported on stderr (Box2D's
@@ -65,8 +68,11 @@ int run_command(const std::vector<std::string>& args) {
       "write the state of every disk to OUT/trajectory.xyz every DT seconds of simulated time "
       "(run.frames)")("out", po::value<std::string>(), "output folder (run.out)")(
       "set", po::value<std::vector<std::string>>(&sets)->composing(),
-      "section.key=value, any setting (see `clogsim config`); repeatable")("quiet,q",
-                                                                           "no progress bar");
+      "section.key=value, any setting (see `clogsim config`); repeatable")(
+      "resume", po::value<std::string>(),
+      "continue the stopped run in folder DIR from its last checkpoint (DIR/checkpoint.cbor, "
+      "written every simulated second on the edmd engine), with DIR/config.ini; no other "
+      "settings")("quiet,q", "no progress bar");
   po::options_description hidden;
   hidden.add_options()("config", po::value<std::string>(), "config file");
   po::options_description all;
@@ -83,6 +89,21 @@ int run_command(const std::vector<std::string>& args) {
            "trajectory.xyz (extended XYZ).\n";
     return 0;
   }
+  fs::path resume;
+  if (vm.count("resume")) {
+    for (const char* other : {"config", "engine", "r", "chi", "duration", "seed", "frames", "out"})
+      if (vm.count(other))
+        throw SettingsError(
+            std::string("--resume takes every setting from DIR/config.ini: drop ") +
+            (std::string(other) == "config" ? "the config file" : "--" + std::string(other)));
+    if (!sets.empty())
+      throw SettingsError("--resume takes every setting from DIR/config.ini: drop --set");
+    resume = vm["resume"].as<std::string>();
+    if (!fs::exists(resume / "config.ini"))
+      throw SettingsError("--resume " + resume.string() +
+                          ": no config.ini there (not a run folder)");
+    config.registry.load_ini(resume / "config.ini");
+  }
   if (vm.count("config")) config.registry.load_ini(vm["config"].as<std::string>());
   const std::pair<const char*, const char*> flags[] = {{"engine", "run.engine"},
                                                        {"r", "experiment.size_ratio"},
@@ -97,10 +118,12 @@ int run_command(const std::vector<std::string>& args) {
   config.validate();
 
   if (config.run.out.empty()) config.run.out = default_out(config.run.seed);
+  const fs::path out = resume.empty() ? fs::path(config.run.out) : resume;
   RealizationOptions options;
   options.progress_bar = !vm.count("quiet") && isatty(STDERR_FILENO);
   options.stop = stop_on_signals();
-  const nlohmann::json s = run_realization(config, config.run.out, options);
+  options.resume = !resume.empty();
+  const nlohmann::json s = run_realization(config, out, options);
   std::printf(
       "%s r=%g chi=%g seed=%llu: Q=%.4f /s  Q_tilde=%.4f /s  arches=%ld  exits=%ld+%ld  "
       "simulated=%.1f s  wall=%.1f s  -> %s\n",
@@ -108,7 +131,7 @@ int run_command(const std::vector<std::string>& args) {
       static_cast<unsigned long long>(config.run.seed), s["Q"].get<double>(),
       s["Q_tilde"].get<double>(), s["arches_removed"].get<long>(), s["exits_original"].get<long>(),
       s["exits_added"].get<long>(), s["duration"].get<double>(), s["wall_seconds"].get<double>(),
-      config.run.out.c_str());
+      out.c_str());
   const auto& integrity = s["integrity"];
   if (integrity["escapes"].get<long>() > 0 || integrity["max_outside"].get<int>() > 0 ||
       integrity["max_overlap"].get<double>() > kOverlapWarning)

@@ -388,13 +388,28 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
                    const std::atomic<bool>* stop) {
   const fs::path run = dir / "runs" / item.name;
   try {
-    fs::remove_all(run);  // a half-written folder of a killed sweep is redone from scratch
     Configuration config;
     plan.configure(item, config, run);
     config.validate();
     RealizationOptions options;
     options.stop = stop;
-    const auto s = run_realization(config, run, options);
+    // A realization stopped in flight continues from its last checkpoint (edmd runs write one
+    // every simulated second) if it has a usable one; otherwise it is redone from scratch.
+    options.resume = fs::exists(run / kCheckpointFile);
+    nlohmann::json s;
+    if (options.resume) {
+      try {
+        s = run_realization(config, run, options);
+      } catch (const SettingsError& e) {
+        std::fprintf(stderr, "clogsim sweep: %s: cannot resume (%s): redone from scratch\n",
+                     item.name.c_str(), e.what());
+        options.resume = false;
+      }
+    }
+    if (!options.resume) {
+      fs::remove_all(run);  // a half-written folder of a killed sweep is redone from scratch
+      s = run_realization(config, run, options);
+    }
     return s["interrupted"].get<bool>() ? 130 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "clogsim sweep: %s: error: %s\n", item.name.c_str(), e.what());
@@ -622,7 +637,8 @@ const char* kSweepHelp =
     "Runs every realization of engines x size_ratios x mixing_ratios (chi = 0 once per engine),\n"
     "each in DIR/runs/<engine>_r<r>_chi<chi>_<i>/, then writes DIR/results.csv (one row per\n"
     "realization; every column but the last, wall_seconds, is reproducible). Re-running the same\n"
-    "command resumes: complete realizations are kept, the others redone.\n"
+    "command resumes: complete realizations are kept, the others redone (edmd realizations\n"
+    "continue from their last checkpoint, every simulated second).\n"
     "\n"
     "SWEEP_CONFIG is a run config (clogsim config) plus a section\n"
     "  [sweep]\n"

@@ -18,3 +18,4 @@ add_test(NAME draw_commands
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_draw_commands.py $<TARGET_FILE:clogsim>)
 set_tests_properties(draw_commands PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
 clogsim_test(test_experiment_resume test_experiment_resume.cpp)
+clogsim_test(test_run_resume test_run_resume.cpp LIBS clogsim_cli)

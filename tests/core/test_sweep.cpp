@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -261,6 +262,49 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
 }
 
 // Off a terminal (the log here), --log-every prints how far each running realization has got.
+// An edmd realization stopped in flight (here: the stop flag, set once its first checkpoint is
+// on disk) continues from the checkpoint when the sweep runs it again, to the same files as a
+// realization that was not stopped; a damaged checkpoint makes it start again from scratch.
+TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
+  const fs::path dir = scratch("edmd_resume");
+  const fs::path ini = write(dir / "tiny.ini",
+                             "[run]\nduration = 2\n[experiment]\nn_disks = 30\nsettle_time = 0.2\n"
+                             "clog_time = 0.3\n"
+                             "[sweep]\nengines = edmd\nsize_ratios = 0.4\nmixing_ratios = 0.25\n"
+                             "realizations = 1\nbase_seed = 7\n");
+  const auto plan = SweepPlan::load(ini);
+  const SweepItem& item = plan->items().at(0);
+  ASSERT_EQ(run_sweep_item(*plan, item, dir / "whole", nullptr), 0);
+  const fs::path run = dir / "stopped" / "runs" / item.name;
+  std::atomic<bool> stop{false};
+  std::thread watcher([&] {
+    while (!fs::exists(run / "checkpoint.cbor"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    stop = true;
+  });
+  const int first = run_sweep_item(*plan, item, dir / "stopped", &stop);
+  watcher.join();
+  ASSERT_EQ(first, 130);
+  auto without_wall = [](const fs::path& summary) {
+    nlohmann::json j = nlohmann::json::parse(slurp(summary));
+    j.erase("wall_seconds");
+    return j;
+  };
+  const fs::path whole = dir / "whole" / "runs" / item.name;
+  ASSERT_LT(slurp(run / "egress.csv").size(), slurp(whole / "egress.csv").size());
+  ASSERT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 0);
+  for (const char* f : {"egress.csv", "arches.jsonl"})
+    EXPECT_EQ(slurp(run / f), slurp(whole / f)) << f;
+  EXPECT_EQ(without_wall(run / "summary.json"), without_wall(whole / "summary.json"));
+  EXPECT_EQ(run_state(*plan, item, dir / "stopped"), RunState::kComplete);
+
+  // Damaged: redone from scratch, same files again.
+  std::ofstream(run / "checkpoint.cbor") << "not cbor";
+  ASSERT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 0);
+  EXPECT_EQ(slurp(run / "egress.csv"), slurp(whole / "egress.csv"));
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, LogsTheProgressOfRunningRealizations) {
   const fs::path dir = scratch("log_every");
   const fs::path ini = write(dir / "tiny.ini",

@@ -1,0 +1,115 @@
+// clogsim run --resume and the sweep's resume of a realization stopped in flight: an edmd run
+// stopped after its first checkpoint and continued from it leaves the same egress.csv,
+// arches.jsonl, trajectory.xyz and summary (but the wall time) as a run that was not stopped;
+// --resume refuses other settings, a folder without a checkpoint and a damaged checkpoint.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/settings.hpp"
+#include "tools/commands.hpp"
+#include "tools/realization.hpp"
+
+namespace clogsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void configure(Configuration& c, const fs::path& out) {
+  for (const char* a : {"run.engine=edmd", "run.duration=2", "run.seed=5", "run.frames=0.5",
+                        "experiment.n_disks=30", "experiment.mixing_ratio=0.25",
+                        "experiment.settle_time=0.2", "experiment.clog_time=0.3"})
+    c.registry.set_assignment(a);
+  c.registry.set("run.out", out.string());
+  c.validate();
+}
+
+// Stops the run (through its stop flag) at the first frame after `at` seconds.
+struct StopAt final : ExperimentObserver {
+  double at;
+  std::atomic<bool>* flag;
+  void on_frame(double t, const std::vector<DiskState>&) override {
+    if (t >= at) flag->store(true);
+  }
+};
+
+nlohmann::json summary_without_wall(const fs::path& dir) {
+  nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
+  s.erase("wall_seconds");
+  return s;
+}
+
+TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
+  const fs::path base = fs::temp_directory_path() / "clogsim_run_resume";
+  fs::remove_all(base);
+  Configuration whole_config;
+  configure(whole_config, base / "whole");
+  run_realization(whole_config, base / "whole", {});
+  EXPECT_FALSE(fs::exists(base / "whole" / kCheckpointFile)) << "a complete run keeps none";
+
+  Configuration config;
+  configure(config, base / "stopped");
+  std::atomic<bool> stop{false};
+  StopAt stopper;
+  stopper.at = 1.5;  // after the checkpoint at 1 s: the files hold more than it
+  stopper.flag = &stop;
+  RealizationOptions options;
+  options.stop = &stop;
+  options.frames = &stopper;
+  const nlohmann::json cut = run_realization(config, base / "stopped", options);
+  ASSERT_TRUE(cut["interrupted"].get<bool>());
+  ASSERT_TRUE(fs::exists(base / "stopped" / kCheckpointFile));
+  ASSERT_LT(slurp(base / "stopped" / "egress.csv").size(),
+            slurp(base / "whole" / "egress.csv").size());
+
+  EXPECT_EQ(run_command({"--resume", (base / "stopped").string(), "--quiet"}), 0);
+  for (const char* f : {"egress.csv", "arches.jsonl", "trajectory.xyz"})
+    EXPECT_EQ(slurp(base / "stopped" / f), slurp(base / "whole" / f)) << f;
+  EXPECT_EQ(summary_without_wall(base / "stopped"), summary_without_wall(base / "whole"));
+  EXPECT_FALSE(fs::exists(base / "stopped" / kCheckpointFile));
+  const std::string egress = slurp(base / "whole" / "egress.csv");
+  EXPECT_GT(std::count(egress.begin(), egress.end(), '\n'), 10);  // exits after the stop, too
+}
+
+std::string refusal(const std::vector<std::string>& args) {
+  try {
+    run_command(args);
+  } catch (const SettingsError& e) {
+    return e.what();
+  }
+  return "ACCEPTED";
+}
+
+TEST(RunResume, RefusesWhatItCannotContinue) {
+  const fs::path dir = fs::temp_directory_path() / "clogsim_run_resume_refused";
+  fs::remove_all(dir);
+  EXPECT_NE(refusal({"--resume", dir.string(), "-q"}).find("no config.ini there"),
+            std::string::npos);
+  Configuration config;
+  configure(config, dir);
+  config.registry.set("run.duration", "0.5");  // shorter than the first checkpoint
+  run_realization(config, dir, {});
+  EXPECT_NE(refusal({"--resume", dir.string(), "-q"}).find("nothing to resume from"),
+            std::string::npos);
+  EXPECT_NE(refusal({"--resume", dir.string(), "--seed", "3", "-q"}).find("drop --seed"),
+            std::string::npos);
+  EXPECT_NE(refusal({"--resume", dir.string(), "--set", "edmd.tc=1e-6", "-q"}).find("drop --set"),
+            std::string::npos);
+  std::ofstream(dir / kCheckpointFile) << "not cbor";
+  EXPECT_NE(refusal({"--resume", dir.string(), "-q"}).find("is damaged"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clogsim
