@@ -10,6 +10,7 @@
 #include <iterator>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/experiment.hpp"
@@ -81,15 +82,17 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     const ExperimentState state = experiment_state_from_json(cp.at("experiment"));
     engine.restore_state(cp.at("engine"));
     wall_before = cp.at("wall_seconds").get<double>();
+    std::vector<std::pair<fs::path, std::uintmax_t>> files;  // all checked before any is cut
     for (const auto& [name, size] : cp.at("files").items()) {
-      const fs::path file = dir / name;
-      const auto want = size.get<std::uintmax_t>();
+      files.emplace_back(dir / name, size.get<std::uintmax_t>());
       std::error_code ec;
-      const auto have = fs::file_size(file, ec);
-      if (ec || have < want)
-        throw SettingsError(file.string() + " is shorter than at the checkpoint: cannot resume");
-      fs::resize_file(file, want);  // what was written after the checkpoint is redone
+      const auto have = fs::file_size(files.back().first, ec);
+      if (ec || have < files.back().second)
+        throw SettingsError(files.back().first.string() +
+                            " is shorter than at the checkpoint: cannot resume");
     }
+    for (const auto& [file, size] : files)
+      fs::resize_file(file, size);  // what was written after the checkpoint is redone
     return state;
   } catch (const nlohmann::json::exception& e) {
     throw SettingsError(where + " is incomplete: " + e.what());
