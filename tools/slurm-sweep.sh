@@ -13,7 +13,9 @@
 # `clogsim sweep --merge DIR` writes DIR/results.csv, refuses run folders whose config is not the
 # sweep's, and lists (exit status 1) the realizations that are missing; re-submit the array (or
 # the tasks that failed: --array=3,5) and merge again. A task killed at its time limit loses only
-# the realizations it had in flight. Override the binary with CLOGSIM=/path/to/clogsim.
+# the realizations it had in flight: Box2D ones entirely, edmd ones only what they simulated since
+# their last checkpoint (every simulated second; the re-submitted task continues them). Override
+# the binary with CLOGSIM=/path/to/clogsim.
 #
 # One MPI job instead of an array (a build with -DCLOGSIM_MPI=ON): `srun clogsim sweep CONFIG
 # --out DIR` or `mpirun clogsim sweep CONFIG --out DIR`, which hands out realizations dynamically
