@@ -24,7 +24,9 @@ namespace {
 /// A progress bar on stderr, redrawn at most a few times a second.
 class ProgressBar final : public ExperimentObserver {
  public:
-  explicit ProgressBar(ExperimentObserver& next) : next_(next), start_(Clock::now()) {}
+  /// `from`: the simulated time [s since the opening] this process starts at (a resumed run's).
+  ProgressBar(ExperimentObserver& next, double from)
+      : next_(next), start_(Clock::now()), from_(from) {}
   void on_exit(const ExitRecord& e) override { next_.on_exit(e); }
   void on_arch(const ArchRecord& a) override { next_.on_arch(a); }
   void on_frame(double t, const std::vector<DiskState>& d) override { next_.on_frame(t, d); }
@@ -33,7 +35,8 @@ class ProgressBar final : public ExperimentObserver {
     next_.on_progress(p);
     const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
     const double frac = p.duration > 0 ? p.time / p.duration : 1.0;
-    const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+    const double done = p.time - from_;  // simulated by this process, in `wall`
+    const double eta = done > 0 ? wall * (p.duration - p.time) / done : 0.0;
     const int width = 30, filled = static_cast<int>(frac * width + 0.5);
     std::fprintf(
         stderr, "\r[%-*s] t %6.1f/%.0f s  exits %ld (orig %ld, added %ld)  clogs %ld  ETA %4.0f s ",
@@ -46,6 +49,7 @@ class ProgressBar final : public ExperimentObserver {
   using Clock = std::chrono::steady_clock;
   ExperimentObserver& next_;
   Clock::time_point start_;
+  double from_;
 };
 
 namespace fs = std::filesystem;
@@ -56,8 +60,9 @@ nlohmann::json read_checkpoint(const fs::path& dir) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw SettingsError(path.string() +
-                        " cannot be read: nothing to resume from (runs on the edmd engine write "
-                        "it every simulated second)");
+                        " cannot be read: nothing to resume from (an edmd run writes it every "
+                        "simulated second of the discharge and removes it when complete; a box2d "
+                        "run has none)");
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                                         std::istreambuf_iterator<char>());
   try {
@@ -207,7 +212,8 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
     const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
     write_file_atomically(dir / kCheckpointFile, std::string(bytes.begin(), bytes.end()));
   };
-  ProgressBar bar(tracker);
+  // (a checkpoint is taken at report next_report - 1, i.e. that many seconds after the opening)
+  ProgressBar bar(tracker, options.resume ? resume_from.next_report - 1.0 : 0.0);
   const bool show = options.progress_bar;
   ExperimentObserver& observer = show ? static_cast<ExperimentObserver&>(bar) : tracker;
   result = options.resume ? experiment.resume(*engine, resume_from, config.run.duration, observer,
