@@ -89,22 +89,6 @@ int run_command(const std::vector<std::string>& args) {
            "trajectory.xyz (extended XYZ).\n";
     return 0;
   }
-  fs::path resume;
-  if (vm.count("resume")) {
-    for (const char* other : {"config", "engine", "r", "chi", "duration", "seed", "frames", "out"})
-      if (vm.count(other))
-        throw SettingsError(
-            std::string("--resume takes every setting from DIR/config.ini: drop ") +
-            (std::string(other) == "config" ? "the config file" : "--" + std::string(other)));
-    if (!sets.empty())
-      throw SettingsError("--resume takes every setting from DIR/config.ini: drop --set");
-    resume = vm["resume"].as<std::string>();
-    if (!fs::exists(resume / "config.ini"))
-      throw SettingsError("--resume " + resume.string() +
-                          ": no config.ini there (not a run folder)");
-    config.registry.load_ini(resume / "config.ini");
-  }
-  if (vm.count("config")) config.registry.load_ini(vm["config"].as<std::string>());
   const std::pair<const char*, const char*> flags[] = {{"engine", "run.engine"},
                                                        {"r", "experiment.size_ratio"},
                                                        {"chi", "experiment.mixing_ratio"},
@@ -112,6 +96,20 @@ int run_command(const std::vector<std::string>& args) {
                                                        {"seed", "run.seed"},
                                                        {"frames", "run.frames"},
                                                        {"out", "run.out"}};
+  fs::path resume;
+  if (vm.count("resume")) {
+    const std::string refused = "--resume takes every setting from DIR/config.ini: drop ";
+    if (vm.count("config")) throw SettingsError(refused + "the config file");
+    for (const auto& [flag, key] : flags)
+      if (vm.count(flag)) throw SettingsError(refused + "--" + flag);
+    if (!sets.empty()) throw SettingsError(refused + "--set");
+    resume = vm["resume"].as<std::string>();
+    if (!fs::exists(resume / "config.ini"))
+      throw SettingsError("--resume " + resume.string() +
+                          ": no config.ini there (not a run folder)");
+    config.registry.load_ini(resume / "config.ini");
+  }
+  if (vm.count("config")) config.registry.load_ini(vm["config"].as<std::string>());
   for (const auto& [flag, key] : flags)
     if (vm.count(flag)) config.registry.set(key, vm[flag].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);

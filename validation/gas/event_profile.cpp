@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/experiment.hpp"
+#include "core/run_output.hpp"
 #include "core/settings.hpp"
 #include "events/edmd_engine.hpp"
 #include "tools/configuration.hpp"
@@ -155,18 +156,17 @@ int main(int argc, char** argv) {
                   100.0 * a.second / std::max<std::size_t>(1, profiler.slices.size()),
                   100.0 * a.first / std::max(1LL, total));
     if (!out.empty()) {
-      std::FILE* f = std::fopen(out.c_str(), "w");
-      if (!f) {
+      const UniqueFile file(std::fopen(out.c_str(), "w"));
+      if (!file) {
         std::cerr << "event_profile: cannot write " << out << "\n";
         return 1;
       }
-      std::fprintf(f, "t_end,events,elastic_tc,awake,kinetic_energy\n");
-      for (const Slice& s : profiler.slices)
-        std::fprintf(f, "%.6f,%lld,%lld,%d,%.6e\n", s.t_end, s.events, s.elastic_tc, s.awake,
-                     s.kinetic_energy);
-      if (std::fclose(f) != 0) {
-        std::cerr << "event_profile: error writing " << out << "\n";
-        return 1;
+      append_line(file.get(), "t_end,events,elastic_tc,awake,kinetic_energy\n", out);
+      for (const Slice& s : profiler.slices) {
+        char row[160];
+        std::snprintf(row, sizeof row, "%.6f,%lld,%lld,%d,%.6e\n", s.t_end, s.events, s.elastic_tc,
+                      s.awake, s.kinetic_energy);
+        append_line(file.get(), row, out);
       }
     }
   } catch (const std::exception& e) {
