@@ -135,6 +135,7 @@ class Experiment {
   DiskSet disks_;
   Scene scene_;
   std::vector<double> radii_;
+  std::vector<double> masses_;  // for the kicks
   long reinjections_ = 0;
 };
 

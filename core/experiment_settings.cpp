@@ -34,6 +34,9 @@ void ExperimentSettings::describe(SettingsRegistry& r) {
   r.add("experiment.kick_max_impulse", &kick_max_impulse, "N s",
         "largest kick impulse (magnitudes are uniform in [0, this])", R{0.0, kHuge});
   r.add("experiment.global_kick", &global_kick, "add one global kick, the same for all disks");
+  r.add("experiment.global_kick_velocity", &global_kick_velocity,
+        "the global kick is the same velocity change for all disks (that of an original disk), "
+        "not the same impulse");
   r.add("experiment.clog_time", &clog_time, "s",
         "after this long without an exit the blocking arch is removed", R{0.0, kHuge, true});
   r.add("experiment.settle_time", &settle_time, "s",

@@ -29,6 +29,11 @@ struct ExperimentSettings {
   double kick_period = 0.1;        ///< [s]
   double kick_max_impulse = 5e-5;  ///< [N s]
   bool global_kick = true;         ///< add the global kick
+  /// The global kick gives every disk the velocity change it gives an original disk (impulse
+  /// scaled by mass / original mass: a shake of the silo) instead of the same impulse. The same in
+  /// the pure system; in a mixture the added disks then get the originals' velocity change, not
+  /// 1 / r^2 times it.
+  bool global_kick_velocity = false;
 
   double clog_time = 5.0;      ///< a clog is broken after this long without an exit [s]
   double settle_time = 5.0;    ///< the deposit settles this long with the aperture closed [s]

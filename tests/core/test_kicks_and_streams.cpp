@@ -67,6 +67,32 @@ TEST(Kicks, GlobalKickIsTheSameForEveryDiskAndDrawnFromTheSameLaw) {
   EXPECT_LT(ks_distance(g_mag, [&](double m) { return m / with.kick_max_impulse; }), crit);
 }
 
+// The other reading of the global kick: the same velocity change for every disk. Its share of
+// each disk's impulse is then the impulse reading's global kick times m_i / m_original: equal for
+// the originals, r^2 times it for the added disks; the individual kicks are untouched.
+TEST(Kicks, GlobalKickAsVelocityGivesEveryDiskTheOriginalsVelocityChange) {
+  ExperimentSettings velocity;  // r = 0.4, chi = 0.4: two masses
+  velocity.global_kick_velocity = true;
+  const Experiment a(ExperimentSettings{}, 7), v(velocity, 7), none(no_global(), 7);
+  const double m_o = M_PI * 0.065 * 0.065, m_a = M_PI * 0.026 * 0.026;
+  int originals = 0, added = 0;
+  for (long k = 1; k <= 20; ++k) {
+    const auto ja = a.kick_impulses(k), jv = v.kick_impulses(k), j0 = none.kick_impulses(k);
+    const Vec2 g = ja[0] - j0[0];
+    ASSERT_GT(g.norm(), 0.0);
+    for (std::size_t i = 0; i < jv.size(); ++i) {
+      const double m = v.disks().properties[i].mass;
+      // velocity change from the global kick, the same for every disk: g / m_o
+      EXPECT_NEAR(((jv[i] - j0[i]) / m - g / m_o).norm(), 0.0, 1e-12 * g.norm() / m_o)
+          << "kick " << k << " disk " << i;
+      if (std::abs(m - m_o) < 1e-12 * m_o) ++originals;
+      if (std::abs(m - m_a) < 1e-12 * m_a) ++added;
+    }
+  }
+  EXPECT_EQ(originals, 20 * 150);
+  EXPECT_EQ(added, 20 * 100);
+}
+
 TEST(Kicks, SameSeedSameKicksDifferentSeedDifferentKicks) {
   const ExperimentSettings s;
   const Experiment a(s, 5), b(s, 5), c(s, 6);
