@@ -19,14 +19,11 @@ Experiment::Experiment(const ExperimentSettings& settings, std::uint64_t seed)
   settings_.validate();
   disks_ = make_disks(settings_);
   scene_ = make_scene(settings_, disks_, deposit(settings_, disks_, seed_));
-  for (const auto& p : disks_.properties) {
-    radii_.push_back(p.radius);
-    masses_.push_back(p.mass);
-  }
+  for (const auto& p : disks_.properties) radii_.push_back(p.radius);
 }
 
 std::vector<Vec2> Experiment::kick_impulses(long k) const {
-  return clogsim::kick_impulses(settings_, masses_, seed_, k);
+  return clogsim::kick_impulses(settings_, disks_.properties, seed_, k);
 }
 
 std::vector<Vec2> Experiment::positions(const Engine& engine) const {

@@ -135,7 +135,6 @@ class Experiment {
   DiskSet disks_;
   Scene scene_;
   std::vector<double> radii_;
-  std::vector<double> masses_;  // for the kicks
   long reinjections_ = 0;
 };
 

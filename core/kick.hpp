@@ -13,9 +13,10 @@
 
 namespace clogsim {
 
-/// The impulses [N s] of kick number k (k = 1, 2, ...) on the disks of masses `masses` [kg], from
-/// the kick stream of `seed`: the same (seed, k) gives the same impulses on any engine and machine.
-std::vector<Vec2> kick_impulses(const ExperimentSettings& s, const std::vector<double>& masses,
-                                std::uint64_t seed, long k);
+/// The impulses [N s] of kick number k (k = 1, 2, ...) on `disks`, from the kick stream of `seed`:
+/// the same (seed, k) gives the same impulses on any engine and machine.
+std::vector<Vec2> kick_impulses(const ExperimentSettings& s,
+                                const std::vector<DiskProperties>& disks, std::uint64_t seed,
+                                long k);
 
 }  // namespace clogsim

@@ -157,9 +157,9 @@ struct Trial {
   double drift = 0.0;  ///< the largest displacement of an arch disk by `time` [m]
 };
 
-Trial kick_clog(Engine& engine, const ExperimentSettings& s, const std::vector<double>& masses,
-                const ClogState& c, std::uint64_t seed, double until,
-                const std::atomic<bool>& stop) {
+Trial kick_clog(Engine& engine, const ExperimentSettings& s,
+                const std::vector<DiskProperties>& disks, const ClogState& c, std::uint64_t seed,
+                double until, const std::atomic<bool>& stop) {
   Trial t;
   std::vector<Vec2> start;
   for (int id : c.arch) start.push_back(engine.state(id).position);
@@ -185,7 +185,7 @@ Trial kick_clog(Engine& engine, const ExperimentSettings& s, const std::vector<d
       return t;
     }
     if (target >= until) break;
-    engine.apply_impulses(kick_impulses(s, masses, seed, k));
+    engine.apply_impulses(kick_impulses(s, disks, seed, k));
     ++t.kicks;
   }
   t.time = engine.time();
@@ -292,8 +292,6 @@ int clog_survival_command(const std::vector<std::string>& args) {
     static_assert(SiloShape::kLid == 4, "the lid is the last wall of the silo");
     scene.walls.resize(SiloShape::kLid);
     const double moved = vm.count("separate") ? separate_disks(scene) : 0.0;
-    std::vector<double> masses;
-    for (const DiskProperties& p : scene.disks) masses.push_back(p.mass);
     for (int trial = 0; trial < trials; ++trial) {
       std::unique_ptr<Engine> engine;
       try {
@@ -307,7 +305,7 @@ int clog_survival_command(const std::vector<std::string>& args) {
       const auto index = (static_cast<std::uint64_t>(c.index) << 20) + static_cast<unsigned>(trial);
       const std::uint64_t seed = RandomStream(base, Stream::kClogTrial, index).bits();
       const auto start = std::chrono::steady_clock::now();
-      const Trial t = kick_clog(*engine, es, masses, c, seed, until, *stop);
+      const Trial t = kick_clog(*engine, es, scene.disks, c, seed, until, *stop);
       if (t.outcome == "interrupted") {
         std::cerr << "clogsim clog-survival: interrupted; " << done << " trials are in "
                   << out_path.string() << "\n";
