@@ -37,7 +37,7 @@ def summarise(path, rows=None):
 def main(args):
     by_added = "--by-added" in args
     paths = [a for a in args if a != "--by-added"]
-    if not paths:
+    if not paths or any(p.startswith("-") for p in paths):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     groups = [(p, None) for p in paths]
