@@ -21,6 +21,7 @@
 #include "core/kick.hpp"
 #include "core/random.hpp"
 #include "core/run_output.hpp"
+#include "tools/command_line.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 
@@ -217,15 +218,7 @@ int clog_survival_command(const std::vector<std::string>& args) {
       "section.key=value, an engine setting (see `clogsim config`); repeatable")(
       "out", po::value<std::string>(),
       "CSV file (default: RUN_DIR/clog-survival-ENGINE.csv; replaced)");
-  po::options_description hidden;
-  hidden.add_options()("run", po::value<std::string>(), "run folder");
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("run", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
+  const po::variables_map vm = parse_arguments(args, opts, "run", "run folder");
   if (vm.count("help")) {
     std::cout << opts
               << "\nCSV columns: arch (its index in arches.jsonl), trial, kick_seed, arch_disks, "

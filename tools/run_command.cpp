@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "core/version.hpp"
+#include "tools/command_line.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 #include "tools/realization.hpp"
@@ -73,15 +74,7 @@ int run_command(const std::vector<std::string>& args) {
       "continue the stopped run in folder DIR from its last checkpoint (DIR/checkpoint.cbor, "
       "written every simulated second on the edmd engine), with DIR/config.ini; no other "
       "settings")("quiet,q", "no progress bar");
-  po::options_description hidden;
-  hidden.add_options()("config", po::value<std::string>(), "config file");
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
+  const po::variables_map vm = parse_arguments(args, opts, "config", "config file");
   if (vm.count("help")) {
     std::cout
         << opts

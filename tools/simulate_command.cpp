@@ -14,6 +14,7 @@
 
 #include "core/run_output.hpp"
 #include "core/scene_io.hpp"
+#include "tools/command_line.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 
@@ -63,15 +64,7 @@ int simulate_command(const std::vector<std::string>& args) {
       "out", po::value<std::string>(), "output JSON file, replaced atomically (default: stdout)")(
       "set", po::value<std::vector<std::string>>(&sets)->composing(),
       "box2d.key=value or edmd.key=value, an engine setting (see `clogsim config`); repeatable");
-  po::options_description hidden;
-  hidden.add_options()("scene", po::value<std::string>(), "scene file");
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("scene", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
+  const po::variables_map vm = parse_arguments(args, opts, "scene", "scene file");
   if (vm.count("help")) {
     std::cout << opts;
     return 0;

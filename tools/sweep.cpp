@@ -35,6 +35,7 @@
 #include "core/random.hpp"
 #include "core/run_output.hpp"
 #include "core/version.hpp"
+#include "tools/command_line.hpp"
 #include "tools/commands.hpp"
 #include "tools/realization.hpp"
 
@@ -668,15 +669,7 @@ int sweep_command(const std::vector<std::string>& args) {
       "log-every", po::value<double>()->default_value(600.0),
       "off a terminal, print every this many seconds how far each running realization has\n"
       "got (simulated time, exits); 0: never");
-  po::options_description hidden;
-  hidden.add_options()("config", po::value<std::string>(), "sweep config");
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
+  const po::variables_map vm = parse_arguments(args, opts, "config", "sweep config");
   if (vm.count("help")) {
     std::cout << opts << "\n";
     return 0;
