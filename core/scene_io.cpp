@@ -435,6 +435,7 @@ void validate_scene(const Scene& scene, const std::string& source) {
            std::to_string(scene.walls.size()) + " given)");
     if (scene.exit_line) fail("a periodic box cannot have an exit line");
   }
+  if (scene.exit_line && !std::isfinite(*scene.exit_line)) fail("the exit line is not finite");
   for (std::size_t w = 0; w < scene.walls.size(); ++w)
     if (!finite(scene.walls[w].segment.a) || !finite(scene.walls[w].segment.b))
       fail("wall " + std::to_string(w) + " has a non-finite end point");

@@ -99,6 +99,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/scene_io.hpp"
 #include "events/collision_rule.hpp"
 #include "geometry/contact_time.hpp"
 
@@ -166,37 +167,27 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
     : settings_(settings), gravity_(scene.gravity), material_(scene.material) {
   settings_.validate_settings();
   cos_support_angle_ = std::cos(settings_.support_angle);
+  // The scene's own checks (core/scene_io.hpp) are the engine's: finite gravity, the material's
+  // ranges, the box, radii, masses, finite states, no overlaps beyond 1e-9 of the smaller radius.
+  try {
+    validate_scene(scene, "EdmdEngine");
+  } catch (const SettingsError& e) {
+    throw std::invalid_argument(e.what());
+  }
   const int n = static_cast<int>(scene.disks.size());
-  auto bad = [](const std::string& msg) { throw std::invalid_argument("EdmdEngine: " + msg); };
-  if (scene.initial.size() != scene.disks.size())
-    bad("the scene has " + std::to_string(scene.disks.size()) + " disks but " +
-        std::to_string(scene.initial.size()) + " initial states.");
-  if (!finite(gravity_)) bad("gravity must be finite.");
-  const Material& m = material_;
-  if (!(m.restitution >= 0.0 && m.restitution <= 1.0))
-    bad("restitution " + fmt(m.restitution) + " is outside [0, 1].");
-  if (!(m.friction >= 0.0) || !std::isfinite(m.friction))
-    bad("friction " + fmt(m.friction) + " must be finite and >= 0.");
-  if (!(m.tangential_restitution >= -1.0 && m.tangential_restitution <= 1.0))
-    bad("tangential restitution " + fmt(m.tangential_restitution) + " is outside [-1, 1].");
   if (scene.periodic) {
     periodic_ = true;
     box_ = *scene.periodic;
-    if (!(box_.x() > 0 && box_.y() > 0) || !finite(box_))
-      bad("the periodic box must have positive, finite sides.");
     quarter_box_ = 0.25 * box_;
   }
   if (scene.exit_line) {
     has_exit_ = true;
     exit_y_ = *scene.exit_line;
-    if (!std::isfinite(exit_y_)) bad("the exit line must be finite.");
   }
 
   walls_ = scene.walls;
   wall_live_.assign(walls_.size(), true);
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    if (!finite(walls_[w].segment.a) || !finite(walls_[w].segment.b))
-      bad("wall " + std::to_string(w) + " has a non-finite end point.");
     std::array<int, 2> ends{};
     const Vec2 pts[2] = {walls_[w].segment.a, walls_[w].segment.b};
     for (int e = 0; e < 2; ++e) {
@@ -222,20 +213,6 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
   for (int i = 0; i < n; ++i) {
     const DiskProperties& p = scene.disks[i];
     const DiskState& s = scene.initial[i];
-    const std::string who = "disk " + std::to_string(i);
-    if (!(p.radius > 0.0) || !std::isfinite(p.radius))
-      bad(who + " has radius " + fmt(p.radius) + "; it must be positive and finite.");
-    if (!(p.mass > 0.0) || !std::isfinite(p.mass))
-      bad(who + " has mass " + fmt(p.mass) + "; it must be positive and finite.");
-    if (!(p.inertia > 0.0) || !std::isfinite(p.inertia))
-      bad(who + " has moment of inertia " + fmt(p.inertia) + "; it must be positive and finite.");
-    if (!finite(s.position) || !finite(s.velocity) || !std::isfinite(s.angle) ||
-        !std::isfinite(s.omega))
-      bad(who + " has a non-finite initial state.");
-    if (periodic_ && !(s.position.x() >= 0 && s.position.x() < box_.x() && s.position.y() >= 0 &&
-                       s.position.y() < box_.y()))
-      bad(who + " at (" + fmt(s.position.x()) + ", " + fmt(s.position.y()) +
-          ") is outside the periodic box [0, " + fmt(box_.x()) + ") x [0, " + fmt(box_.y()) + ").");
     Disk& d = disks_[i];
     d.pos = s.position;
     d.vel = s.velocity;
@@ -250,25 +227,6 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
   if (n == 0) max_radius_ = 1.0;
 
   build_grid();
-
-  // Overlaps (a touching pair is fine).
-  for (int i = 0; i < n; ++i) {
-    const Disk& a = disks_[i];
-    for_neighbour_disks(a.cell, [&](int j) {
-      if (j <= i) return;
-      const Disk& b = disks_[j];
-      const double dist = min_image(a.pos - b.pos).norm();
-      if (dist < (a.radius + b.radius) - kOverlapTolerance * std::min(a.radius, b.radius))
-        bad("disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap (distance " +
-            fmt(dist) + " < " + fmt(a.radius + b.radius) + ").");
-    });
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const double dist = distance(walls_[w].segment, a.pos);
-      if (dist < a.radius * (1.0 - kOverlapTolerance))
-        bad("disk " + std::to_string(i) + " overlaps wall " + std::to_string(w) +
-            " (centre at distance " + fmt(dist) + " < radius " + fmt(a.radius) + ").");
-    }
-  }
 
   queue_ = EventQueue(n);
   for (int i = 0; i < n; ++i) predict(i);

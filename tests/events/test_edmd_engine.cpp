@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "events/edmd_engine.hpp"
 #include "tests/events/edmd_test_scenes.hpp"
@@ -220,6 +221,12 @@ TEST(EdmdEngine, RejectsInvalidScenes) {
     Scene s;
     add_disk(s, kRo, Vec2(0, 0));
     s.initial.pop_back();
+    EXPECT_THROW(EdmdEngine(s, EdmdSettings{}), std::invalid_argument);
+  }
+  {
+    Scene s;
+    add_disk(s, kRo, Vec2(0, 0));
+    s.exit_line = std::numeric_limits<double>::quiet_NaN();
     EXPECT_THROW(EdmdEngine(s, EdmdSettings{}), std::invalid_argument);
   }
   {
