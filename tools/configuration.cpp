@@ -25,6 +25,16 @@ void Configuration::validate() const {
   experiment.validate();
 }
 
+std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,
+                                                  const std::string& engine) {
+  std::vector<std::string> other;
+  for (const std::string& s : sets) {
+    const std::string section = trim(s.substr(0, s.find('.')));
+    if ((section == "box2d" || section == "edmd") && section != engine) other.push_back(s);
+  }
+  return other;
+}
+
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,
                                     const Scene& scene) {
   if (name == "box2d") return std::make_unique<Box2DEngine>(scene, config.box2d);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/engine.hpp"
 #include "core/experiment_settings.hpp"
@@ -16,11 +17,11 @@
 namespace clogsim {
 
 struct RunSettings {
-  std::string engine = "box2d";  ///< box2d or edmd
-  double duration = 150.0;       ///< discharge time after the opening [s]
-  std::uint64_t seed = 1;        ///< base of every random stream
-  std::string out;               ///< output folder; empty: runs/<timestamp>-<seed>
-  double frames = 0.0;           ///< simulated time between trajectory frames [s]; 0: none
+  std::string engine = "edmd";  ///< edmd (the default) or box2d
+  double duration = 150.0;      ///< discharge time after the opening [s]
+  std::uint64_t seed = 1;       ///< base of every random stream
+  std::string out;              ///< output folder; empty: runs/<timestamp>-<seed>
+  double frames = 0.0;          ///< simulated time between trajectory frames [s]; 0: none
   void describe(SettingsRegistry& r);
 };
 
@@ -38,6 +39,12 @@ struct Configuration {
   /// Every check that needs more than one setting; throws SettingsError.
   void validate() const;
 };
+
+/// The `--set section.key=value` assignments among `sets` that name the settings of an engine
+/// other than `engine` (box2d.* on an edmd run, edmd.* on a box2d run): they have no effect on a
+/// run of `engine`, so the commands that run one engine warn about them.
+std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,
+                                                  const std::string& engine);
 
 /// An engine of the configured kind built from `scene`.
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,

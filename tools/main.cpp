@@ -19,7 +19,7 @@ const char* kUsage =
     "usage: clogsim <command> [options]      (clogsim <command> --help for each)\n"
     "\n"
     "commands:\n"
-    "  run [CONFIG]   the paper's experiment on one engine (--engine box2d|edmd)\n"
+    "  run [CONFIG]   the paper's experiment on one engine (--engine edmd|box2d, default edmd)\n"
     "  simulate SCENE.json --until T\n"
     "                 a scene of your own (JSON: walls or a periodic box, disks) on one engine;\n"
     "                 prints, or writes to --out FILE, its state at T\n"

@@ -60,7 +60,7 @@ int run_command(const std::vector<std::string>& args) {
       "r = 0.4, chi = 0.4, 150 s. Options");
   std::vector<std::string> sets;
   opts.add_options()("help,h", "this help")("engine", po::value<std::string>(),
-                                            "box2d or edmd (run.engine)")(
+                                            "edmd (the default) or box2d (run.engine)")(
       "r", po::value<std::string>(), "size ratio r_a/r_o in (0, 1] (experiment.size_ratio)")(
       "chi", po::value<std::string>(), "mixing ratio N_a/N in [0, 1) (experiment.mixing_ratio)")(
       "duration", po::value<std::string>(), "discharge time [s] (run.duration)")(
@@ -107,6 +107,10 @@ int run_command(const std::vector<std::string>& args) {
     if (vm.count(flag)) config.registry.set(key, vm[flag].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
   config.validate();
+  for (const auto& s : other_engine_assignments(sets, config.run.engine))
+    std::fprintf(stderr,
+                 "clogsim run: warning: --set %s has no effect: this run uses the %s engine\n",
+                 s.c_str(), config.run.engine.c_str());
 
   if (config.run.out.empty()) config.run.out = default_out(config.run.seed);
   const fs::path out = resume.empty() ? fs::path(config.run.out) : resume;

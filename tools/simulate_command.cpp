@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <stdexcept>
@@ -60,7 +61,7 @@ int simulate_command(const std::vector<std::string>& args) {
   std::vector<std::string> sets;
   opts.add_options()("help,h", "this help")("until", po::value<std::string>(),
                                             "end time T [s], > 0 (required)")(
-      "engine", po::value<std::string>(), "box2d or edmd (run.engine; default box2d)")(
+      "engine", po::value<std::string>(), "edmd or box2d (run.engine; default edmd)")(
       "out", po::value<std::string>(), "output JSON file, replaced atomically (default: stdout)")(
       "set", po::value<std::vector<std::string>>(&sets)->composing(),
       "box2d.key=value or edmd.key=value, an engine setting (see `clogsim config`); repeatable");
@@ -75,6 +76,9 @@ int simulate_command(const std::vector<std::string>& args) {
   const double until = parse_until(vm["until"].as<std::string>());
   if (vm.count("engine")) config.registry.set("run.engine", vm["engine"].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
+  for (const auto& s : other_engine_assignments(sets, config.run.engine))
+    std::fprintf(stderr, "clogsim simulate: warning: --set %s has no effect on the %s engine\n",
+                 s.c_str(), config.run.engine.c_str());
   const std::string out = vm.count("out") ? vm["out"].as<std::string>() : "";
   if (!out.empty()) check_output_file(out);
 

@@ -28,7 +28,7 @@ namespace clogsim {
 
 /// The [sweep] section of a sweep config.
 struct SweepSettings {
-  std::string engines = "box2d";         ///< comma list of engines
+  std::string engines = "edmd";          ///< comma list of engines
   std::string size_ratios = "0.4";       ///< comma list of r
   std::string mixing_ratios = "0, 0.4";  ///< comma list of chi
   int realizations = 1;                  ///< realizations per (engine, r, chi)

@@ -8,6 +8,7 @@
 
 #include "core/settings.hpp"
 #include "tools/commands.hpp"
+#include "tools/configuration.hpp"
 
 namespace clogsim {
 namespace {
@@ -113,6 +114,18 @@ std::string egress_of(const std::string& seed, const std::string& tag) {
   EXPECT_TRUE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "arches.jsonl"));
   return slurp(out / "egress.csv");
+}
+
+TEST(BadInput, SettingsOfTheOtherEngineAreFound) {
+  // run and simulate warn about these: a box2d.* setting does nothing on an edmd run (the
+  // default engine) and an edmd.* one nothing on a box2d run.
+  const std::vector<std::string> sets = {"box2d.time_step=1e-4", "edmd.tc=1e-6",
+                                         "experiment.gravity=9.81",
+                                         " box2d .velocity_iterations=9"};
+  EXPECT_EQ(other_engine_assignments(sets, "edmd"),
+            (std::vector<std::string>{"box2d.time_step=1e-4", " box2d .velocity_iterations=9"}));
+  EXPECT_EQ(other_engine_assignments(sets, "box2d"), std::vector<std::string>{"edmd.tc=1e-6"});
+  EXPECT_TRUE(other_engine_assignments({"run.seed=3"}, "edmd").empty());
 }
 
 TEST(Determinism, SameSeedSameEgressDifferentSeedDifferentRun) {

@@ -469,7 +469,7 @@ TEST(SceneBox2D, ADiskDroppedOnAFloorRestsOnTheEdgeSkin) {
 
 TEST(SceneCli, OutputHoldsEveryKey) {
   const fs::path in = scene_file("clogsim_scene_keys.json", base_scene());
-  const json out = run_cli({in.string(), "--until", "0.1"}, "keys");
+  const json out = run_cli({in.string(), "--until", "0.1", "--engine", "box2d"}, "keys");
   for (const char* k : {"gravity", "material", "walls", "disks", "time", "events", "kinetic_energy",
                         "engine", "engine_settings"})
     EXPECT_TRUE(out.contains(k)) << k;
@@ -503,8 +503,11 @@ TEST(SceneCli, WithoutOutTheJsonGoesToStdout) {
   testing::internal::CaptureStdout();
   EXPECT_EQ(simulate_command({in.string(), "--until", "0.01"}), 0);
   const json out = json::parse(testing::internal::GetCapturedStdout());
-  EXPECT_EQ(out["engine"], "box2d");
-  EXPECT_EQ(out["events"]["steps"].get<long>(), 10);
+  // Without --engine: the event-driven engine, the default. The disk falls 0.3 - r = 0.235 m,
+  // which takes 0.219 s, so by 0.01 s nothing has happened: no collision, only its flight.
+  EXPECT_EQ(out["engine"], "edmd");
+  EXPECT_EQ(out["events"]["events_total"].get<long>(), 0);
+  EXPECT_NEAR(out["disks"][0]["y"].get<double>(), 0.3 - 0.5 * 9.8 * 0.01 * 0.01, 1e-15);
 }
 
 std::string cli_refusal(const std::vector<std::string>& args) {
