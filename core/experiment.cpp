@@ -38,12 +38,43 @@ std::vector<DiskState> Experiment::states(const Engine& engine) const {
   return s;
 }
 
-void Experiment::reinject(Engine& engine, int id) {
+void Experiment::reinject(Engine& engine, int id, ExperimentResult& res) {
   const std::vector<Vec2> at = positions(engine);
   PlacementWorld world{&settings_.silo, &at, &radii_, false};
   RandomStream rng(seed_, Stream::kReinjection, static_cast<std::uint64_t>(reinjections_++));
-  engine.place_disk(id, reinjection_position(world, id, settings_.reinjection_gap,
-                                             settings_.reinjection_tries, rng));
+  if (settings_.reinjection == "column") {
+    engine.place_disk(id, reinjection_position(world, id, settings_.reinjection_gap,
+                                               settings_.reinjection_tries, rng));
+    return;
+  }
+  if (waiting_.empty()) {
+    if (const auto p =
+            top_position(world, id, settings_.reinjection_gap, settings_.reinjection_tries, rng)) {
+      engine.place_disk(id, *p);
+      return;
+    }
+  }
+  // Wait outside: below the exit line (where the integrity checks, the arch finder and the
+  // placements do not look) and beside the silo, one place per disk so that waiting disks never
+  // meet. The engine reports the disk as an exit once; the discharge ignores that.
+  waiting_.push_back(id);
+  res.max_waiting = std::max(res.max_waiting, static_cast<long>(waiting_.size()));
+  const double x = 0.5 * settings_.silo.width + 1.0 + 3.0 * settings_.original_radius * id;
+  engine.place_disk(id, Vec2(x, -1.0));
+}
+
+void Experiment::release_waiting(Engine& engine) {
+  while (!waiting_.empty()) {
+    const int id = waiting_.front();
+    const std::vector<Vec2> at = positions(engine);
+    PlacementWorld world{&settings_.silo, &at, &radii_, false};
+    RandomStream rng(seed_, Stream::kReinjection, static_cast<std::uint64_t>(reinjections_++));
+    const auto p =
+        top_position(world, id, settings_.reinjection_gap, settings_.reinjection_tries, rng);
+    if (!p) return;
+    engine.place_disk(id, *p);
+    waiting_.erase(waiting_.begin());
+  }
 }
 
 nlohmann::json to_json(const ExperimentState& s) {
@@ -54,6 +85,7 @@ nlohmann::json to_json(const ExperimentState& s) {
           {"next_frame", s.next_frame},
           {"last_exit", s.last_exit},
           {"reinjections", s.reinjections},
+          {"waiting", s.waiting},
           {"result",
            {{"duration", r.duration},
             {"exits_original", r.exits_original},
@@ -65,7 +97,8 @@ nlohmann::json to_json(const ExperimentState& s) {
             {"kinetic_energy_at_opening", r.kinetic_energy_at_opening},
             {"escapes", r.escapes},
             {"max_overlap", r.max_overlap},
-            {"max_outside", r.max_outside}}}};
+            {"max_outside", r.max_outside},
+            {"max_waiting", r.max_waiting}}}};
 }
 
 ExperimentState experiment_state_from_json(const nlohmann::json& j) {
@@ -77,6 +110,8 @@ ExperimentState experiment_state_from_json(const nlohmann::json& j) {
     s.next_frame = j.at("next_frame").get<long>();
     s.last_exit = j.at("last_exit").get<double>();
     s.reinjections = j.at("reinjections").get<long>();
+    // (absent from the checkpoints of versions without the top reading: no queue then)
+    if (j.contains("waiting")) s.waiting = j.at("waiting").get<std::vector<int>>();
     const nlohmann::json& r = j.at("result");
     ExperimentResult& res = s.result;
     res.duration = r.at("duration").get<double>();
@@ -90,6 +125,7 @@ ExperimentState experiment_state_from_json(const nlohmann::json& j) {
     res.escapes = r.at("escapes").get<long>();
     res.max_overlap = r.at("max_overlap").get<double>();
     res.max_outside = r.at("max_outside").get<int>();
+    if (r.contains("max_waiting")) res.max_waiting = r.at("max_waiting").get<long>();
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("experiment state: ") + e.what());
@@ -142,6 +178,7 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
                                        double frame_interval) {
   auto stopped = [&] { return stop && stop->load(); };
   reinjections_ = state.reinjections;
+  waiting_ = state.waiting;
   ExperimentResult& res = state.result;
   const double t0 = state.t0;
   const double t_end = t0 + duration;
@@ -174,19 +211,22 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
       std::sort(exits.begin(), exits.end());
       bool flow = false;
       for (int id : exits) {
+        if (std::find(waiting_.begin(), waiting_.end(), id) != waiting_.end())
+          continue;  // a waiting disk, just put outside
         if (!passed_through_aperture(settings_.silo, engine.state(id).position)) {
           ++res.escapes;  // through a wall: not flow, and the clog clock runs on
-          reinject(engine, id);
+          reinject(engine, id, res);
           continue;
         }
         flow = true;
         const Species sp = disks_.species[id];
         (sp == Species::kOriginal ? res.exits_original : res.exits_added)++;
         observer.on_exit({t - t0, id, sp});
-        reinject(engine, id);
+        reinject(engine, id, res);
       }
       if (flow) last_exit = t;
     }
+    release_waiting(engine);
     if (t < target) continue;  // stopped early (exits, a stop request): the instant is ahead
     if (target == t_frame) {
       observer.on_frame(t - t0, states(engine));
@@ -215,7 +255,7 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
         ++res.arches_not_found;
       }
       observer.on_arch(rec);
-      for (int id : rec.disks) reinject(engine, id);
+      for (int id : rec.disks) reinject(engine, id, res);
       last_exit = t;  // the clock restarts
     }
     if (target == t_report) {
@@ -223,6 +263,7 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
       progress(t);
       ++next_report;
       state.reinjections = reinjections_;
+      state.waiting = waiting_;
       observer.on_checkpoint(state);
     }
   }

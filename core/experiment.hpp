@@ -75,6 +75,8 @@ struct ExperimentResult {
   long escapes = 0;
   double max_overlap = 0.0;
   int max_outside = 0;
+  /// experiment.reinjection = top: the longest queue of disks waiting for room at the top.
+  long max_waiting = 0;
   bool interrupted = false;
 };
 
@@ -82,12 +84,13 @@ struct ExperimentResult {
 /// kicks, reports, frames and clogs, the re-injection counter, the result so far). With the
 /// engine's state (EdmdEngine::save_state) it is all that a run needs to continue.
 struct ExperimentState {
-  double t0 = 0.0;         ///< engine time of the opening [s]
-  long next_kick = 1;      ///< the next kick is at t0 + next_kick * kick_period
-  long next_report = 1;    ///< the next report at t0 + next_report seconds
-  long next_frame = 1;     ///< the next frame at t0 + next_frame * frame interval
-  double last_exit = 0.0;  ///< engine time the clog clock runs from [s]
-  long reinjections = 0;   ///< disks re-injected so far (index of the re-injection stream)
+  double t0 = 0.0;           ///< engine time of the opening [s]
+  long next_kick = 1;        ///< the next kick is at t0 + next_kick * kick_period
+  long next_report = 1;      ///< the next report at t0 + next_report seconds
+  long next_frame = 1;       ///< the next frame at t0 + next_frame * frame interval
+  double last_exit = 0.0;    ///< engine time the clog clock runs from [s]
+  long reinjections = 0;     ///< disks re-injected so far (index of the re-injection stream)
+  std::vector<int> waiting;  ///< disks waiting for room at the top, first in first out
   ExperimentResult result;
 };
 
@@ -125,7 +128,8 @@ class Experiment {
  private:
   std::vector<Vec2> positions(const Engine& engine) const;
   std::vector<DiskState> states(const Engine& engine) const;
-  void reinject(Engine& engine, int id);
+  void reinject(Engine& engine, int id, ExperimentResult& res);
+  void release_waiting(Engine& engine);
   ExperimentResult discharge(Engine& engine, ExperimentState state, double duration,
                              ExperimentObserver& observer, const std::atomic<bool>* stop,
                              double frame_interval);
@@ -136,6 +140,7 @@ class Experiment {
   Scene scene_;
   std::vector<double> radii_;
   long reinjections_ = 0;
+  std::vector<int> waiting_;  // see ExperimentState::waiting
 };
 
 }  // namespace clogsim

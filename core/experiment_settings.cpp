@@ -45,8 +45,13 @@ void ExperimentSettings::describe(SettingsRegistry& r) {
         "extra spacing of the deposit lattice / diameter", R{0.0, 10.0});
   r.add("experiment.deposit_speed", &deposit_speed, "m/s",
         "initial speed of every deposited disk, in a random direction", R{0.0, 100.0});
+  r.add("experiment.reinjection", &reinjection,
+        "where a disk that left goes back in: column (at rest on the column where it lands) or top "
+        "(at rest at the top of the silo, falling; disks wait outside while the top is full)",
+        {"column", "top"});
   r.add("experiment.reinjection_gap", &reinjection_gap, "m",
-        "clearance above the landing height of a re-injected disk", R{0.0, 1.0});
+        "clearance above the landing height of a re-injected disk (column), or around it (top)",
+        R{0.0, 1.0});
   r.add("experiment.reinjection_tries", &reinjection_tries,
         "random abscissae tried for a re-injected disk before the lowest landing is taken", 1,
         100000);

@@ -5,6 +5,8 @@
 // the silo, disks that cannot fit).
 #pragma once
 
+#include <string>
+
 #include "core/engine.hpp"
 #include "core/settings.hpp"
 #include "geometry/silo.hpp"
@@ -43,6 +45,10 @@ struct ExperimentSettings {
   /// the funnel; a speed of ~1 m/s gives a looser packing with voids.
   double deposit_speed = 0.0;
 
+  /// Where a disk that left goes back in (core/reinjection.hpp): "column", laid at rest on the
+  /// column where it lands; "top", at rest at the top of the silo, falling onto the column (with a
+  /// queue of disks waiting for room at the top).
+  std::string reinjection = "column";
   double reinjection_gap = 1e-4;  ///< clearance above the landing height of a re-injected disk [m]
   int reinjection_tries = 64;     ///< random abscissae tried before the lowest landing is taken
 

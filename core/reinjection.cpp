@@ -40,4 +40,23 @@ Vec2 reinjection_position(const PlacementWorld& world, int id, double gap, int t
   throw std::runtime_error(os.str());
 }
 
+std::optional<Vec2> top_position(const PlacementWorld& world, int id, double gap, int tries,
+                                 RandomStream& rng) {
+  const SiloShape& silo = *world.silo;
+  const auto& pos = *world.positions;
+  const auto& rad = *world.radii;
+  const double r = rad[id];
+  const double half = 0.5 * silo.width - r - gap;
+  const double y = silo.total_height - r - gap;
+  for (int k = 0; k < tries; ++k) {
+    const Vec2 p(rng.uniform(-half, half), y);
+    bool free = true;
+    for (std::size_t j = 0; j < pos.size() && free; ++j)
+      if (static_cast<int>(j) != id && pos[j].y() > 0.0)
+        free = (pos[j] - p).norm() >= r + rad[j] + gap;
+    if (free) return p;
+  }
+  return std::nullopt;
+}
+
 }  // namespace clogsim

@@ -10,8 +10,14 @@
 // fits below the top of the silo, the silo is full and the run stops with an error. A
 // line with nothing below it (it passes through an open aperture) places the disk at the top of
 // the silo, from where it falls.
+//
+// The other reading (experiment.reinjection = top): the disk starts at rest at the top of the
+// silo, at the first of `tries` random abscissae where it overlaps no disk, and falls onto the
+// column. After an arch removal more disks re-enter than there is room for at the top; those wait
+// in a queue, outside the container, until a place at the top is free (core/experiment.cpp).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/random.hpp"
@@ -30,5 +36,11 @@ struct PlacementWorld {
 /// the silo is full.
 Vec2 reinjection_position(const PlacementWorld& world, int id, double gap, int tries,
                           RandomStream& rng);
+
+/// Position at the top of the silo (centre at total_height - radius - gap) for disk `id`, at the
+/// first of `tries` random abscissae where it is at least `gap` clear of every other disk above
+/// the exit line (disks below it have left or are waiting); nullopt if none of them is free.
+std::optional<Vec2> top_position(const PlacementWorld& world, int id, double gap, int tries,
+                                 RandomStream& rng);
 
 }  // namespace clogsim

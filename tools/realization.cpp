@@ -164,6 +164,7 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
       j["kicks"] = result.kicks;
       j["kinetic_energy_at_opening"] = result.kinetic_energy_at_opening;
       j["interrupted"] = result.interrupted;
+      if (ex.reinjection == "top") j["max_waiting"] = result.max_waiting;
       j["integrity"] = {{"escapes", result.escapes},
                         {"max_overlap", result.max_overlap},
                         {"max_outside", result.max_outside}};

@@ -3,6 +3,7 @@
 // exits, arch removals and result of the run that went on, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -43,20 +44,24 @@ void expect_same(const ExitRecord& a, const ExitRecord& b) {
   EXPECT_EQ(a.id, b.id);
 }
 
-TEST(ExperimentResume, ContinuesFromACheckpointBitForBit) {
+// Runs `settings` for 3 s, then again from each checkpoint; *out is the whole run's result.
+// arch_after_each_stop: the run removes an arch after 2 s (so each continuation redoes one).
+void expect_resumed_runs_match(const ExperimentSettings& settings, bool arch_after_each_stop,
+                               ExperimentResult* out) {
   const double duration = 3.0;
-  Experiment ex(small_silo(), 11);
+  Experiment ex(settings, 11);
   EdmdEngine engine(ex.scene(), EdmdSettings{});
   Recorder whole;
   whole.engine = &engine;
   const ExperimentResult full = ex.run(engine, duration, whole);
+  *out = full;
   ASSERT_EQ(whole.checkpoints.size(), 2u);  // at 1 and 2 s (none at the end)
   EXPECT_GT(full.exits_original + full.exits_added, 10);
   EXPECT_GT(full.arches_removed + full.arches_not_found, 0);
 
   for (int k : {0, 1}) {  // continue from t = 1 s and from t = 2 s
     const ExperimentState state = experiment_state_from_json(whole.checkpoints[k].experiment);
-    Experiment again(small_silo(), 11);
+    Experiment again(settings, 11);
     EdmdEngine restored(again.scene(), EdmdSettings{});
     restored.restore_state(nlohmann::json::from_cbor(whole.checkpoints[k].engine));
     Recorder rest;
@@ -72,18 +77,57 @@ TEST(ExperimentResume, ContinuesFromACheckpointBitForBit) {
     std::size_t arches_before = 0;
     for (const ArchRecord& a : whole.arches) arches_before += a.time <= t_stop ? 1 : 0;
     ASSERT_EQ(rest.arches.size(), whole.arches.size() - arches_before);
-    EXPECT_GT(rest.arches.size(), 0u);  // the removal (at 2.1 s) is redone after the stop
+    if (arch_after_each_stop) {
+      EXPECT_GT(rest.arches.size(), 0u);  // redone after the stop
+    }
     for (std::size_t i = 0; i < rest.arches.size(); ++i) {
       EXPECT_EQ(rest.arches[i].index, whole.arches[arches_before + i].index);
       EXPECT_EQ(rest.arches[i].disks, whole.arches[arches_before + i].disks);
     }
-    EXPECT_EQ(to_json(ExperimentState{0, 0, 0, 0, 0, 0, res}),
-              to_json(ExperimentState{0, 0, 0, 0, 0, 0, full}));
+    EXPECT_EQ(to_json(ExperimentState{0, 0, 0, 0, 0, 0, {}, res}),
+              to_json(ExperimentState{0, 0, 0, 0, 0, 0, {}, full}));
     EXPECT_EQ(restored.save_state(), engine.save_state());
     ASSERT_EQ(rest.checkpoints.size(), whole.checkpoints.size() - (k + 1));
     for (std::size_t i = 0; i < rest.checkpoints.size(); ++i)
       EXPECT_EQ(rest.checkpoints[i].experiment, whole.checkpoints[k + 1 + i].experiment);
   }
+}
+
+TEST(ExperimentResume, ContinuesFromACheckpointBitForBit) {
+  ExperimentResult full;
+  expect_resumed_runs_match(small_silo(), true, &full);  // (a removal at 2.1 s)
+}
+
+// experiment.reinjection = top: the queue of disks waiting for room at the top is part of the
+// checkpoint, and the waiting disks are outside, below the exit line, and only they.
+TEST(ExperimentResume, TopReinjectionWaitsOutsideAndContinuesBitForBit) {
+  ExperimentSettings s = small_silo();
+  s.reinjection = "top";
+  s.silo.width = 0.6;  // a narrow top: two or three disks side by side
+  ExperimentResult full;
+  expect_resumed_runs_match(s, false, &full);
+  EXPECT_GT(full.max_waiting, 0) << "no disk had to wait: the queue was not exercised";
+
+  struct Outside final : ExperimentObserver {
+    const EdmdEngine* engine = nullptr;
+    int n = 0, checks = 0;
+    void on_checkpoint(const ExperimentState& st) override {
+      std::vector<int> below;
+      for (int i = 0; i < n; ++i)
+        if (engine->state(i).position.y() < 0.0) below.push_back(i);
+      std::vector<int> waiting = st.waiting;
+      std::sort(waiting.begin(), waiting.end());
+      EXPECT_EQ(below, waiting) << "at checkpoint " << checks;
+      ++checks;
+    }
+  } outside;
+  Experiment ex(s, 11);
+  EdmdEngine engine(ex.scene(), EdmdSettings{});
+  outside.engine = &engine;
+  outside.n = s.n_disks;
+  const ExperimentResult again = ex.run(engine, 3.0, outside);
+  EXPECT_EQ(outside.checks, 2);
+  EXPECT_EQ(again.exits_original + again.exits_added, full.exits_original + full.exits_added);
 }
 
 TEST(ExperimentResume, MalformedStateIsRefused) {

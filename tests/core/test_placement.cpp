@@ -112,5 +112,36 @@ TEST(Reinjection, AFullSiloIsAnError) {
   EXPECT_THROW(reinjection_position(w, 7, 1e-4, 32, rng), std::runtime_error);
 }
 
+TEST(Reinjection, TopPlacesAtTheTopClearOfEveryDiskOrNowhere) {
+  SiloShape silo;
+  const double r = 0.065, gap = 1e-4, y_top = silo.total_height - r - gap;
+  // A disk below the exit line (waiting, or just left) blocks nothing; one near the top does.
+  std::vector<Vec2> at = {Vec2(0.0, -1.0), Vec2(0.2, y_top - 0.05), Vec2(0.0, 3.0)};
+  std::vector<double> radii = {r, r, r};
+  PlacementWorld w{&silo, &at, &radii, false};
+  RandomStream rng(1, Stream::kReinjection);
+  int placed = 0;
+  for (int k = 0; k < 200; ++k) {
+    const auto p = top_position(w, 2, gap, 1, rng);  // one abscissa per call
+    if (!p) continue;
+    ++placed;
+    EXPECT_EQ(p->y(), y_top);
+    EXPECT_LE(std::abs(p->x()), 0.5 * silo.width - r - gap);
+    EXPECT_GE((*p - at[1]).norm(), 2 * r + gap);
+  }
+  // The disk near the top blocks abscissae within sqrt((2r + gap)^2 - 0.05^2) = 0.12 m of 0.2:
+  // 0.24 m of the 0.87 m drawn from, so about 72 % of single draws are free.
+  EXPECT_GT(placed, 120);
+  EXPECT_LT(placed, 170);
+  // A row of disks across the top: no place, and no exception (the disk waits).
+  std::vector<Vec2> row;
+  std::vector<double> row_r;
+  for (int k = 0; k < 7; ++k) row.push_back(Vec2(-0.39 + 0.13 * k, y_top)), row_r.push_back(r);
+  row.push_back(Vec2(0.0, 2.0));
+  row_r.push_back(r);
+  PlacementWorld full{&silo, &row, &row_r, false};
+  EXPECT_FALSE(top_position(full, 7, gap, 64, rng).has_value());
+}
+
 }  // namespace
 }  // namespace clogsim
