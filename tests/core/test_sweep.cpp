@@ -360,7 +360,8 @@ TEST(Sweep, MergeRefusesMixedConfigsAndListsMissingRealizations) {
   const fs::path dir = scratch("merge");
   const fs::path ini = write(dir / "one.ini",
                              "[run]\nduration = 1\n[experiment]\nsettle_time = 0.5\n[sweep]\n"
-                             "size_ratios = 0.4\nmixing_ratios = 0\nrealizations = 2\n"),
+                             "engines = box2d\nsize_ratios = 0.4\nmixing_ratios = 0\n"
+                             "realizations = 2\n"),
                  log = dir / "log.txt", out = dir / "out";
   ASSERT_EQ(run({"sweep", ini, "--out", out}, log), 0) << slurp(log);
   EXPECT_EQ(sweep_command({"--merge", out}), 0);
