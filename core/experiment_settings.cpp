@@ -53,8 +53,9 @@ void ExperimentSettings::describe(SettingsRegistry& r) {
         "clearance above the landing height of a re-injected disk (column), or around it (top)",
         R{0.0, 1.0});
   r.add("experiment.reinjection_tries", &reinjection_tries,
-        "random abscissae tried for a re-injected disk before the lowest landing is taken", 1,
-        100000);
+        "random abscissae tried for a re-injected disk (column: before the silo is full; top: "
+        "before it waits)",
+        1, 100000);
   r.add("experiment.contact_tolerance", &contact_tolerance, "",
         "arch finder: a gap below this fraction of the smaller radius is a contact", R{0.0, 1.0});
 }

@@ -50,7 +50,7 @@ struct ExperimentSettings {
   /// queue of disks waiting for room at the top).
   std::string reinjection = "column";
   double reinjection_gap = 1e-4;  ///< clearance above the landing height of a re-injected disk [m]
-  int reinjection_tries = 64;     ///< random abscissae tried before the lowest landing is taken
+  int reinjection_tries = 64;     ///< random abscissae tried (column: then the silo is full)
 
   /// Two disks (or a disk and a hopper wall) touch, for the arch finder, when their gap is below
   /// this fraction of the smaller radius.
