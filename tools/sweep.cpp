@@ -418,13 +418,28 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
   }
 }
 
+namespace {
+/// A wall time for a log line: seconds below 2 minutes, minutes below 2 hours, hours above.
+std::string wall_time(double seconds) {
+  char buf[32];
+  if (seconds < 120.0)
+    std::snprintf(buf, sizeof buf, "~%.0f s", seconds);
+  else if (seconds < 7200.0)
+    std::snprintf(buf, sizeof buf, "~%.0f min", seconds / 60.0);
+  else
+    std::snprintf(buf, sizeof buf, "~%.1f h", seconds / 3600.0);
+  return buf;
+}
+}  // namespace
+
 SweepProgress::SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run,
-                             const fs::path& dir, double log_every)
+                             const fs::path& dir, double log_every, double duration)
     : total_(total),
       done_(already_done),
       to_run_(to_run),
       dir_(dir),
       log_every_(log_every),
+      duration_(duration),
       tty_(isatty(STDERR_FILENO)),
       start_(now_seconds()),
       last_log_(start_) {
@@ -486,10 +501,14 @@ void SweepProgress::log_running() {
     std::string at = "starting or settling";  // no summary before the first second of discharge
     try {
       const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / name / "summary.json"));
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "t = %.0f s, %ld exits", s["duration"].get<double>(),
+      const double t = s["duration"].get<double>(), wall = s["wall_seconds"].get<double>();
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "t = %.0f of %.0f s, %ld exits", t, duration_,
                     s["exits_original"].get<long>() + s["exits_added"].get<long>());
       at = buf;
+      // The pace so far (wall seconds per simulated second, the settling included, over every
+      // process that has run it) applied to the discharge left.
+      if (t > 0.0 && t < duration_) at += ", " + wall_time(wall / t * (duration_ - t)) + " left";
     } catch (const std::exception&) {
     }
     line += (line.empty() ? "" : "; ") + name + " (" + at + ")";
@@ -545,7 +564,8 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
   std::size_t slice = 0;
   const auto todo = pending_items(plan, dir, shard_k, shard_n, &slice);
   SweepSignals signals;
-  SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every);
+  SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every,
+                         plan.settings_json()["run"]["duration"].get<double>());
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, bad = 0;
   bool forwarded = false;

@@ -101,9 +101,10 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const std::file
 class SweepProgress {
  public:
   /// `log_every` [s]: off a terminal (logs, batch jobs), also print a line every this many
-  /// seconds with the simulated time each running realization has reached (0: never).
+  /// seconds with the simulated time each running realization has reached (0: never), out of
+  /// `duration` [s] of discharge, and the wall time it needs for the rest at its pace so far.
   SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run,
-                const std::filesystem::path& dir, double log_every);
+                const std::filesystem::path& dir, double log_every, double duration);
   void started(const SweepItem& item);
   void finished(const SweepItem& item, int status);
   /// Called often: redraws the terminal line, or prints the periodic log line when it is due.
@@ -114,7 +115,7 @@ class SweepProgress {
   void log_running();
   std::size_t total_, done_, to_run_, ran_ = 0, failed_ = 0;
   std::filesystem::path dir_;
-  double log_every_;
+  double log_every_, duration_;
   bool tty_;
   double start_, last_log_;
   std::set<std::string> running_;  // names of the realizations in flight

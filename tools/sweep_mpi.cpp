@@ -82,7 +82,8 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
 
   int status = 0;
   try {
-    SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every);
+    SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every,
+                           plan->settings_json()["run"]["duration"].get<double>());
     std::size_t next = 0, bad = 0;
     int stopped = 0;  // workers told to stop
     std::thread own;

@@ -316,6 +316,9 @@ TEST(Sweep, LogsTheProgressOfRunningRealizations) {
   const std::string text = slurp(log);
   EXPECT_NE(text.find("0/1 done, 0 failed"), std::string::npos) << text;
   EXPECT_NE(text.find("running: box2d_r0.4_chi0_0 (t = "), std::string::npos) << text;
+  // Out of the whole discharge, with the wall time the rest needs at the pace so far.
+  EXPECT_NE(text.find(" of 60 s, "), std::string::npos) << text;
+  EXPECT_NE(text.find(" left)"), std::string::npos) << text;
   // The default (600 s) says nothing during so short a sweep.
   ASSERT_EQ(run({"sweep", ini, "--out", dir / "out2"}, dir / "log2.txt"), 0);
   EXPECT_EQ(slurp(dir / "log2.txt").find("running:"), std::string::npos);
