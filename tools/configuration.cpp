@@ -1,5 +1,7 @@
 #include "tools/configuration.hpp"
 
+#include <set>
+
 #include "events/edmd_engine.hpp"
 
 namespace clogsim {
@@ -33,6 +35,23 @@ std::vector<std::string> other_engine_assignments(const std::vector<std::string>
     if ((section == "box2d" || section == "edmd") && section != engine) other.push_back(s);
   }
   return other;
+}
+
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
+                             const std::string& a_name, const std::string& b_name) {
+  std::set<std::string> keys;
+  for (const auto* j : {&a, &b})
+    for (auto s = j->begin(); s != j->end(); ++s)
+      for (auto k = s.value().begin(); k != s.value().end(); ++k)
+        keys.insert(s.key() + "." + k.key());
+  for (const auto& key : keys) {
+    const nlohmann::json::json_pointer p("/" + key.substr(0, key.find('.')) + "/" +
+                                         key.substr(key.find('.') + 1));
+    const std::string va = a.contains(p) ? a[p].dump() : "(absent)";
+    const std::string vb = b.contains(p) ? b[p].dump() : "(absent)";
+    if (va != vb) return key + " = " + va + " in " + a_name + ", " + vb + " in " + b_name;
+  }
+  return "";
 }
 
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,

@@ -46,6 +46,11 @@ struct Configuration {
 std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,
                                                   const std::string& engine);
 
+/// The first setting in which two settings trees of SettingsRegistry::to_json() differ, as
+/// "section.key = A in a_name, B in b_name" (a missing key reads "(absent)"); "" if none.
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
+                             const std::string& a_name, const std::string& b_name);
+
 /// An engine of the configured kind built from `scene`.
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,
                                     const Scene& scene);

@@ -81,9 +81,15 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     if (cp.at("version").get<int>() != kCheckpointVersion)
       throw SettingsError(where + " has version " + cp.at("version").dump() +
                           ", this clogsim reads " + std::to_string(kCheckpointVersion));
-    if (cp.at("settings") != settings)
-      throw SettingsError(where + " was written with other settings than " +
-                          (dir / "config.ini").string());
+    nlohmann::json recorded = Configuration().registry.to_json();  // see CheckpointMismatch
+    recorded["run"].erase("out");
+    recorded.merge_patch(cp.at("settings"));
+    const std::string diff =
+        first_difference(recorded, settings, "the checkpoint", (dir / "config.ini").string());
+    if (!diff.empty())
+      throw CheckpointMismatch(where + " was written with other settings (" + diff +
+                               "): continue it with the configuration and the clogsim that "
+                               "wrote it, or remove the folder to redo the run");
     const ExperimentState state = experiment_state_from_json(cp.at("experiment"));
     engine.restore_state(cp.at("engine"));
     wall_before = cp.at("wall_seconds").get<double>();

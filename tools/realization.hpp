@@ -24,8 +24,18 @@ struct RealizationOptions {
 /// The file a run's checkpoint is kept in, inside its folder (removed when the run completes).
 inline constexpr const char* kCheckpointFile = "checkpoint.cbor";
 
+/// The checkpoint of a run folder belongs to other settings than the run's: resuming would mix
+/// two runs, and redoing the run would discard the other one. (A setting that the checkpoint does
+/// not name, one added to clogsim since it was written, counts as its default, as in a config.ini
+/// that does not name it: a new setting's default is the behaviour from before it existed.)
+class CheckpointMismatch : public SettingsError {
+ public:
+  using SettingsError::SettingsError;
+};
+
 /// Throws SettingsError for bad settings (before anything is written but the folder), and with
-/// `resume` for a checkpoint that is missing, damaged or of another configuration.
+/// `resume` for a checkpoint that is missing or damaged; CheckpointMismatch for one of another
+/// configuration.
 nlohmann::json run_realization(const Configuration& config, const std::filesystem::path& dir,
                                const RealizationOptions& options);
 

@@ -82,24 +82,6 @@ nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::strin
   return j;
 }
 
-/// The first setting whose value differs, as "key = a ... , b ...", or "" if none.
-std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
-                             const std::string& a_name, const std::string& b_name) {
-  std::set<std::string> keys;
-  for (const auto* j : {&a, &b})
-    for (auto s = j->begin(); s != j->end(); ++s)
-      for (auto k = s.value().begin(); k != s.value().end(); ++k)
-        keys.insert(s.key() + "." + k.key());
-  for (const auto& key : keys) {
-    const nlohmann::json::json_pointer p("/" + key.substr(0, key.find('.')) + "/" +
-                                         key.substr(key.find('.') + 1));
-    const std::string va = a.contains(p) ? a[p].dump() : "(absent)";
-    const std::string vb = b.contains(p) ? b[p].dump() : "(absent)";
-    if (va != vb) return key + " = " + va + " in " + a_name + ", " + vb + " in " + b_name;
-  }
-  return "";
-}
-
 /// Writes `text` to `path` through a temp file unique to this process, then renames it: safe when
 /// several processes (shards on several nodes) write the same file.
 void replace_file(const fs::path& path, const std::string& text) {
@@ -395,12 +377,15 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
     RealizationOptions options;
     options.stop = stop;
     // A realization stopped in flight continues from its last checkpoint (edmd runs write one
-    // every simulated second) if it has a usable one; otherwise it is redone from scratch.
+    // every simulated second) if it has a usable one; a damaged one is redone from scratch, one
+    // of other settings is an error that leaves the folder as it is.
     options.resume = fs::exists(run / kCheckpointFile);
     nlohmann::json s;
     if (options.resume) {
       try {
         s = run_realization(config, run, options);
+      } catch (const CheckpointMismatch&) {
+        throw;  // hours of another configuration's run: kept for the user to decide
       } catch (const SettingsError& e) {
         std::fprintf(stderr, "clogsim sweep: %s: cannot resume (%s): redone from scratch\n",
                      item.name.c_str(), e.what());

@@ -1,7 +1,8 @@
 // clogsim run --resume and the sweep's resume of a realization stopped in flight: an edmd run
 // stopped after its first checkpoint and continued from it leaves the same egress.csv,
 // arches.jsonl, trajectory.xyz and summary (but the wall time) as a run that was not stopped;
-// --resume refuses other settings, a folder without a checkpoint and a damaged checkpoint.
+// --resume refuses other settings, a folder without a checkpoint and a damaged checkpoint, and
+// takes a setting that a checkpoint does not name at its default.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,6 +74,34 @@ TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
   ASSERT_TRUE(fs::exists(base / "stopped" / kCheckpointFile));
   ASSERT_LT(slurp(base / "stopped" / "egress.csv").size(),
             slurp(base / "whole" / "egress.csv").size());
+
+  // A checkpoint of other settings is refused, naming the setting, and nothing is cut. One that
+  // does not name a setting (written before the setting existed) takes it at its default.
+  const fs::path cp_file = base / "stopped" / kCheckpointFile;
+  const std::string cp_bytes = slurp(cp_file);
+  const std::string egress_cut = slurp(base / "stopped" / "egress.csv");
+  auto rewrite = [&](auto change) {
+    nlohmann::json cp = nlohmann::json::from_cbor(cp_bytes);
+    change(cp["settings"]);
+    const auto bytes = nlohmann::json::to_cbor(cp);
+    std::ofstream(cp_file, std::ios::binary | std::ios::trunc)
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
+  };
+  rewrite([](nlohmann::json& s) { s["edmd"]["tc"] = 1e-6; });
+  try {
+    run_command({"--resume", (base / "stopped").string(), "--quiet"});
+    ADD_FAILURE() << "a checkpoint with edmd.tc = 1e-6 was resumed";
+  } catch (const CheckpointMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("edmd.tc = 1e-06 in the checkpoint, 1e-07 in "),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(slurp(base / "stopped" / "egress.csv"), egress_cut);
+  rewrite([](nlohmann::json& s) {
+    ASSERT_EQ(s["experiment"].erase("reinjection"), 1u);
+    ASSERT_EQ(s["experiment"].erase("reinjection_tries"), 1u);
+  });
 
   EXPECT_EQ(run_command({"--resume", (base / "stopped").string(), "--quiet"}), 0);
   for (const char* f : {"egress.csv", "arches.jsonl", "trajectory.xyz"})

@@ -264,7 +264,8 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
 // Off a terminal (the log here), --log-every prints how far each running realization has got.
 // An edmd realization stopped in flight (here: the stop flag, set once its first checkpoint is
 // on disk) continues from the checkpoint when the sweep runs it again, to the same files as a
-// realization that was not stopped; a damaged checkpoint makes it start again from scratch.
+// realization that was not stopped; a checkpoint of other settings is left alone (an error), and a
+// damaged one makes it start again from scratch.
 TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
   const fs::path dir = scratch("edmd_resume");
   const fs::path ini = write(dir / "tiny.ini",
@@ -292,6 +293,20 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
   };
   const fs::path whole = dir / "whole" / "runs" / item.name;
   ASSERT_LT(slurp(run / "egress.csv").size(), slurp(whole / "egress.csv").size());
+
+  // A checkpoint of other settings (as from another clogsim) is an error: nothing is redone or cut.
+  const std::string cp_bytes = slurp(run / "checkpoint.cbor"),
+                    egress_cut = slurp(run / "egress.csv");
+  {
+    nlohmann::json cp = nlohmann::json::from_cbor(cp_bytes);
+    cp["settings"]["edmd"]["sleep_speed"] = 2e-3;
+    const auto bytes = nlohmann::json::to_cbor(cp);
+    write(run / "checkpoint.cbor", std::string(bytes.begin(), bytes.end()));
+  }
+  EXPECT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 1);
+  EXPECT_EQ(slurp(run / "egress.csv"), egress_cut);
+  write(run / "checkpoint.cbor", cp_bytes);
+
   ASSERT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 0);
   for (const char* f : {"egress.csv", "arches.jsonl"})
     EXPECT_EQ(slurp(run / f), slurp(whole / f)) << f;
