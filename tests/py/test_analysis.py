@@ -253,6 +253,44 @@ class CrosscheckTest(unittest.TestCase):
         lo, hi = cd.bootstrap_median_ci([2.0, 2.2, 2.6, 3.0])
         self.assertIn(f"2.4000 [{lo:.4f}, {hi:.4f}]", text)
 
+    def test_with_adds_another_sweep_if_it_is_the_same_experiment(self):
+        other = os.path.join(self.dir, "other")
+        os.makedirs(other)
+        write_results(self.dir, make_sweep(self.dir, "box2d"))
+        edmd = make_sweep(other, "edmd")
+        write_results(other, edmd)
+        ini = "[run]\nduration = 150\n[sweep]\nengines = {}\n[{}]\ntime_step = {}\n"
+        with open(os.path.join(self.dir, "sweep.ini"), "w") as f:
+            f.write(ini.format("box2d", "box2d", "0.001"))
+        with open(os.path.join(other, "sweep.ini"), "w") as f:
+            f.write(ini.format("edmd", "edmd", "5"))  # engines' own sections may differ
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn("r = 0.4, chi = 0.4: **agree**", self.report())
+        self.assertIn(f"with `{os.path.abspath(other)}`: 18 runs", self.report())
+        # Without --with there is nothing to compare.
+        run_tool(CROSSCHECK, "--report-only", "--out", self.dir)
+        self.assertIn("incomplete (only box2d)", self.report())
+        # Another duration is another experiment.
+        with open(os.path.join(other, "sweep.ini"), "w") as f:
+            f.write(ini.format("edmd", "edmd", "5").replace("150", "20"))
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("run.duration = 20 there, 150 in", res.stderr)
+        os.remove(os.path.join(other, "sweep.ini"))
+        # Other seeds are other realizations.
+        edmd[4]["seed"] += 1
+        write_results(other, edmd)
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("r = 0.4, chi = 0.4, realization 1 has seed 102 on edmd and 101 on box2d",
+                      res.stderr)
+        # A run in both folders is refused.
+        write_results(other, make_sweep(other, "edmd") + make_sweep(other, "box2d"))
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("box2d r = 1, chi = 0, realization 0 is also in", res.stderr)
+
     def test_a_missing_engine_is_incomplete(self):
         write_results(self.dir, make_sweep(self.dir, "box2d"))
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir)

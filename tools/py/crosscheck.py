@@ -3,7 +3,7 @@
 
     clogsim crosscheck --r LIST --chi LIST --realizations N --out DIR
                        [--duration S] [--jobs N] [--set section.key=value ...]
-    clogsim crosscheck --report-only --out DIR
+    clogsim crosscheck --report-only --out DIR [--with SWEEP_DIR ...]
 
 1. Writes DIR/crosscheck.ini, a sweep config ([sweep] engines = box2d, edmd, size_ratios,
    mixing_ratios, realizations, base_seed; [run] duration; every --set as [section] key =
@@ -25,6 +25,10 @@
    optimistic; with thousands of gaps it also flags small differences. It is part of the
    verdict because the survival function is one of the paper's results.) Then the paper's
    headline numbers beside ours.
+3. --with SWEEP_DIR adds the finished runs of another sweep folder to the report (for example
+   the event-driven realizations of a sweep of its own, which take hours each): refused unless
+   its sweep.ini has the same settings but the engines' own, every seed is the same for the
+   same (r, chi, realization), and no run is in two folders.
 
 Exit status: 0 done, 2 bad arguments or nothing to compare, the sweep's status if it failed,
 130 if interrupted.
@@ -234,8 +238,58 @@ def survival_figure(results, engines, figures_dir):
     return cd.save_figure(fig, figures_dir, "crosscheck_survival")
 
 
-def write_report(out_dir, engines, resamples, seed):
+def sweep_settings(directory):
+    """{section.key: value} of directory/sweep.ini (the resolved config a sweep writes) without
+    the per-sweep [sweep] section and the engines' own sections; None if there is none."""
+    import configparser
+    path = os.path.join(directory, "sweep.ini")
+    if not os.path.isfile(path):
+        return None
+    ini = configparser.ConfigParser(comment_prefixes=("#",), inline_comment_prefixes=None)
+    try:
+        ini.read(path)
+    except configparser.Error as e:
+        raise cd.DataError(f"{path} cannot be read: {e}") from None
+    return {f"{sec}.{k}": v.strip() for sec in ini.sections()
+            if sec not in ("sweep", "box2d", "edmd") for k, v in ini[sec].items()}
+
+
+def load_runs(out_dir, with_dirs):
+    """The runs of out_dir and of every sweep folder of --with, checked to be one experiment:
+    the same settings but the engines' own (a key that only one sweep.ini names is skipped: an
+    older clogsim wrote it, with that setting at its default), no run twice, and one seed per
+    (r, chi, realization) whatever the engine (the same deposits and kicks)."""
     runs = cd.load_sweep(out_dir)
+    origin = {cd.key(x.engine, x.r, x.chi, x.realization): out_dir for x in runs}
+    base = sweep_settings(out_dir)
+    for d in with_dirs:
+        more = cd.load_sweep(d)
+        theirs = sweep_settings(d)
+        if base is not None and theirs is not None:
+            for k in sorted(set(base) & set(theirs)):
+                if base[k] != theirs[k]:
+                    raise cd.DataError(f"--with {d}: {k} = {theirs[k]} there, {base[k]} in "
+                                       f"{out_dir}: not the same experiment")
+        for x in more:
+            k = cd.key(x.engine, x.r, x.chi, x.realization)
+            if k in origin:
+                raise cd.DataError(f"--with {d}: {x.engine} r = {x.r:g}, chi = {x.chi:g}, "
+                                   f"realization {x.realization} is also in {origin[k]}")
+            origin[k] = d
+        runs += more
+    seeds = {}
+    for x in runs:
+        k = (round(x.r, 9), round(x.chi, 9), x.realization)
+        if x.seed is not None and seeds.setdefault(k, (x.seed, x.engine))[0] != x.seed:
+            raise cd.DataError(
+                f"r = {x.r:g}, chi = {x.chi:g}, realization {x.realization} has seed {x.seed} "
+                f"on {x.engine} and {seeds[k][0]} on {seeds[k][1]}: not the same realizations "
+                "(use the same base_seed)")
+    return runs
+
+
+def write_report(out_dir, engines, resamples, seed, with_dirs=()):
+    runs = load_runs(out_dir, with_dirs)
     present = sorted({x.engine for x in runs})
     lacking = [e for e in engines if e not in present]
     if len(lacking) == len(engines):
@@ -248,7 +302,9 @@ def write_report(out_dir, engines, resamples, seed):
         results[(r, chi)] = compare(sel[0], sel[1], resamples, seed) if all(sel) else None
     ea, eb = engines
     lines = [f"# clogsim crosscheck: {ea} vs {eb}", "",
-             f"Folder `{os.path.abspath(out_dir)}`: {len(runs)} runs.", ""]
+             f"Folder `{os.path.abspath(out_dir)}`"
+             + "".join(f", with `{os.path.abspath(d)}`" for d in with_dirs)
+             + f": {len(runs)} runs.", ""]
     if lacking:
         lines += [f"**No results for {', '.join(lacking)}**: nothing to compare yet.", ""]
     lines += [
@@ -350,6 +406,10 @@ def parse_args(argv):
                    help=f"bootstrap resamples (default {cd.BOOTSTRAP_RESAMPLES})")
     p.add_argument("--report-only", action="store_true",
                    help="do not run the sweep: write the report from the results in --out")
+    p.add_argument("--with", dest="with_dirs", action="append", default=[], metavar="DIR",
+                   help="also the finished runs of this sweep folder (repeatable), e.g. one "
+                        "engine's realizations run elsewhere; it must be the same experiment "
+                        "(settings, seeds), and no run may be in two folders")
     args = p.parse_args(argv)
     args.engines = [e.strip() for e in args.engines.split(",") if e.strip()]
     if len(args.engines) != 2 or args.engines[0] == args.engines[1]:
@@ -396,7 +456,7 @@ def main(argv=None):
                                  f"{hint}\n")
                 return status
         path, figs, verdicts = write_report(args.out, args.engines, args.resamples,
-                                            cd.BOOTSTRAP_SEED)
+                                            cd.BOOTSTRAP_SEED, args.with_dirs)
     except (UsageError, cd.DataError) as e:
         sys.stderr.write(f"clogsim crosscheck: {e}\n")
         return 2
