@@ -26,6 +26,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -470,11 +471,51 @@ void SweepProgress::redraw() {
   }
   const double elapsed = now - start_;
   const std::size_t left = to_run_ - ran_ - failed_;
+  // The running realizations' pace (which counts what they have done: an event-driven one takes
+  // hours), else the time per finished realization.
+  if (now - last_eta_read_ >= 5.0) {
+    last_eta_read_ = now;
+    eta_ = eta_from_running(running_paces(), left - std::min(left, running_.size()), duration_);
+  }
   char eta[32] = "?";
-  if (ran_ > 0) std::snprintf(eta, sizeof eta, "%.0f s", elapsed * double(left) / double(ran_));
+  if (std::isfinite(eta_))
+    std::snprintf(eta, sizeof eta, "%s", wall_time(eta_).c_str());
+  else if (ran_ > 0)
+    std::snprintf(eta, sizeof eta, "%.0f s", elapsed * double(left) / double(ran_));
   std::fprintf(stderr, "\r\033[Ksweep: %zu/%zu done  %zu running  %zu failed  %.0f s  ETA %s",
                done_, total_, running_.size(), failed_, elapsed, eta);
   std::fflush(stderr);
+}
+
+double eta_from_running(const std::vector<RunningPace>& running, std::size_t waiting,
+                        double duration) {
+  double longest = 0.0, total = 0.0, pace_sum = 0.0;
+  int paced = 0;
+  for (const auto& r : running) {
+    if (!(r.t > 0.0)) continue;
+    const double pace = r.wall / r.t, left = pace * std::max(0.0, duration - r.t);
+    longest = std::max(longest, left);
+    total += left;
+    pace_sum += pace;
+    ++paced;
+  }
+  if (paced == 0) return std::numeric_limits<double>::quiet_NaN();
+  total += double(waiting) * pace_sum / paced * duration;
+  return std::max(longest, total / double(std::max<std::size_t>(1, running.size())));
+}
+
+std::vector<RunningPace> SweepProgress::running_paces() const {
+  std::vector<RunningPace> paces;
+  for (const auto& name : running_) {
+    RunningPace p;  // t = 0: no summary before the first second of discharge
+    try {
+      const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / name / "summary.json"));
+      p = {s["duration"].get<double>(), s["wall_seconds"].get<double>()};
+    } catch (const std::exception&) {
+    }
+    paces.push_back(p);
+  }
+  return paces;
 }
 
 // One line for logs: what is done, and how far each running realization has got (its

@@ -96,6 +96,20 @@ std::vector<std::size_t> pending_items(const SweepPlan& plan, const std::filesys
 int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const std::filesystem::path& dir,
                    const std::atomic<bool>* stop);
 
+/// How far a running realization has got: simulated seconds of discharge `t` after `wall`
+/// seconds of wall time (settling included, over every process that has run it).
+struct RunningPace {
+  double t = 0.0, wall = 0.0;
+};
+
+/// Wall seconds until a sweep is done (its terminal line's ETA), from the pace of
+/// the running realizations (`running`, the jobs at work) on `duration` seconds of discharge each:
+/// each running one needs wall / t * (duration - t), each of the `waiting` ones the mean pace
+/// times duration, shared by as many jobs as are running. NaN if no running one has reached
+/// t > 0 yet.
+double eta_from_running(const std::vector<RunningPace>& running, std::size_t waiting,
+                        double duration);
+
 /// A progress line on stderr (redrawn on a terminal, one line per finished realization
 /// otherwise).
 class SweepProgress {
@@ -113,12 +127,14 @@ class SweepProgress {
 
  private:
   void log_running();
+  std::vector<RunningPace> running_paces() const;  // of those with a summary.json yet
   std::size_t total_, done_, to_run_, ran_ = 0, failed_ = 0;
   std::filesystem::path dir_;
   double log_every_, duration_;
   bool tty_;
   double start_, last_log_;
-  std::set<std::string> running_;  // names of the realizations in flight
+  double last_eta_read_ = -1e300, eta_ = 0.0;  // the terminal line's ETA, re-read every 5 s
+  std::set<std::string> running_;              // names of the realizations in flight
 };
 
 /// SIGINT/SIGTERM set the flag returned by sweep_stop_flag() while a SweepSignals lives.

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -318,6 +319,20 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
   ASSERT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 0);
   EXPECT_EQ(slurp(run / "egress.csv"), slurp(whole / "egress.csv"));
   fs::remove_all(dir);
+}
+
+// The terminal line's ETA before any realization has finished, from the running ones' pace.
+TEST(Sweep, EtaFromTheRunningRealizations) {
+  // Two running at 10 and 20 wall s per simulated s, 100 s of discharge: 900 s and 1600 s left.
+  EXPECT_DOUBLE_EQ(eta_from_running({{10.0, 100.0}, {20.0, 400.0}}, 0, 100.0), 1600.0);
+  // Three more waiting, at the mean pace of 15 s/s: 3 x 1500 s; (900 + 1600 + 4500) / 2 jobs.
+  EXPECT_DOUBLE_EQ(eta_from_running({{10.0, 100.0}, {20.0, 400.0}}, 3, 100.0), 3500.0);
+  // One still settling (t = 0) counts as a job but sets no pace.
+  EXPECT_DOUBLE_EQ(eta_from_running({{50.0, 500.0}, {0.0, 30.0}}, 1, 100.0),
+                   (500.0 + 1000.0) / 2.0);
+  EXPECT_TRUE(std::isnan(eta_from_running({{0.0, 30.0}}, 4, 100.0)));
+  EXPECT_TRUE(std::isnan(eta_from_running({}, 4, 100.0)));
+  EXPECT_DOUBLE_EQ(eta_from_running({{100.0, 700.0}}, 0, 100.0), 0.0);  // about to finish
 }
 
 TEST(Sweep, LogsTheProgressOfRunningRealizations) {
