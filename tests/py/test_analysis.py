@@ -229,6 +229,9 @@ class CrosscheckTest(unittest.TestCase):
         text = self.report()
         self.assertIn("10000 resamples", text)
         self.assertIn("r = 0.4, chi = 0.4: **agree**", text)
+        # Two realizations per engine at r = 1, chi = 0.4: the verdict says it is preliminary.
+        self.assertIn("r = 1, chi = 0.4: **agree, preliminary** (", text)
+        self.assertNotIn("r = 0.4, chi = 0.4: **agree, preliminary**", text)
         self.assertIn("| Q_P [1/s] (median Q, chi = 0) | ≈ 1.57 | 1.600 | 1.600 |", text)
         self.assertIn("| Q_tilde/Q_P at r = 0.4, chi = 0.4 (the optimum) | ≈ 1.5 | 1.500 | "
                       "1.500 |", text)
@@ -267,7 +270,7 @@ class CrosscheckTest(unittest.TestCase):
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
         self.assertEqual(res.returncode, 0, res.stderr)
         self.assertIn("r = 0.4, chi = 0.4: **agree**", self.report())
-        self.assertIn(f"with `{os.path.abspath(other)}`: 18 runs", self.report())
+        self.assertIn(f"with `{other}`: 18 runs", self.report())
         # Without --with there is nothing to compare.
         run_tool(CROSSCHECK, "--report-only", "--out", self.dir)
         self.assertIn("incomplete (only box2d)", self.report())
@@ -277,7 +280,8 @@ class CrosscheckTest(unittest.TestCase):
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
         self.assertEqual(res.returncode, 2)
         self.assertIn("run.duration = 20 there, 150 in", res.stderr)
-        os.remove(os.path.join(other, "sweep.ini"))
+        with open(os.path.join(other, "sweep.ini"), "w") as f:
+            f.write(ini.format("edmd", "edmd", "5"))
         # Other seeds are other realizations.
         edmd[4]["seed"] += 1
         write_results(other, edmd)
@@ -290,6 +294,16 @@ class CrosscheckTest(unittest.TestCase):
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
         self.assertEqual(res.returncode, 2)
         self.assertIn("box2d r = 1, chi = 0, realization 0 is also in", res.stderr)
+        # A sweep with no finished run yet adds nothing; a folder that is no sweep is refused.
+        write_results(other, [])
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn(f"--with {other}: no finished run yet", res.stderr)
+        self.assertIn("incomplete (only box2d)", self.report())
+        os.remove(os.path.join(other, "sweep.ini"))
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("no sweep.ini there", res.stderr)
 
     def test_a_missing_engine_is_incomplete(self):
         write_results(self.dir, make_sweep(self.dir, "box2d"))

@@ -48,6 +48,7 @@ import clogsim_data as cd  # noqa: E402
 
 ALPHA_MW = 0.01
 ALPHA_KS = 0.01
+MIN_REALIZATIONS = 3  # per engine and configuration, for a verdict that is not "preliminary"
 CONFIG_NAME = "crosscheck.ini"
 REPORT_NAME = "crosscheck.md"
 ENGINE_COLOURS = ["tab:blue", "tab:red", "tab:green", "tab:purple"]
@@ -157,6 +158,7 @@ def compare(a_runs, b_runs, resamples, seed):
     if res["ks"] is not None and res["ks"].pvalue < ALPHA_KS:
         reasons.append(f"Kolmogorov-Smirnov p = {res['ks'].pvalue:.2g} < {ALPHA_KS:g}")
     res["verdict"] = "differ" if reasons else "agree"
+    res["preliminary"] = min(a["n"], b["n"]) < MIN_REALIZATIONS
     if not reasons:
         if res["mw"] is not None:
             reasons.append(f"Mann-Whitney p = {res['mw'].pvalue:.2g}")
@@ -202,7 +204,9 @@ def headline_rows(runs, engines):
     return rows
 
 
-def survival_figure(results, engines, figures_dir):
+def survival_figure(results, engines, figures_dir, runs):
+    """One panel per configuration; where only one engine has runs (incomplete), its curve."""
+    import numpy as np
     plt = cd.setup_matplotlib()
     n = len(results)
     cols = min(3, n)
@@ -213,12 +217,16 @@ def survival_figure(results, engines, figures_dir):
     for ax, ((r, chi), res) in zip(axes.flat, results.items()):
         drawn = 0
         for k, (side, engine) in enumerate(zip(("a", "b"), engines)):
-            if res is None:
-                continue
-            tau, p = cd.survival(res[side]["gaps"])
+            if res is not None:
+                gaps = res[side]["gaps"]
+            else:
+                own = [x.gaps() for x in runs
+                       if x.engine == engine and x.r == r and x.chi == chi and x.folder]
+                gaps = np.concatenate(own) if own else np.zeros(0)
+            tau, p = cd.survival(gaps)
             if tau.size:
                 ax.step(tau, p, where="pre", color=ENGINE_COLOURS[k], ls=ENGINE_STYLES[k],
-                        label=f"{engine} ({res[side]['gaps'].size} gaps)")
+                        label=f"{engine} ({gaps.size} gaps)")
                 drawn += 1
         ax.set_yscale("log")
         ax.set_xlabel(r"$\tau$ [s]")
@@ -263,7 +271,19 @@ def load_runs(out_dir, with_dirs):
     origin = {cd.key(x.engine, x.r, x.chi, x.realization): out_dir for x in runs}
     base = sweep_settings(out_dir)
     for d in with_dirs:
-        more = cd.load_sweep(d)
+        if not os.path.isfile(os.path.join(d, "sweep.ini")):
+            raise cd.DataError(f"--with {d}: no sweep.ini there (not a `clogsim sweep` folder)")
+        if not os.path.isfile(os.path.join(d, "results.csv")):
+            sys.stderr.write(f"clogsim crosscheck: --with {d}: no results.csv yet, nothing "
+                             "added\n")
+            continue
+        try:
+            more = cd.load_sweep(d)
+        except cd.DataError as e:
+            if "no finished run yet" not in str(e):
+                raise
+            sys.stderr.write(f"clogsim crosscheck: --with {d}: no finished run yet\n")
+            continue
         theirs = sweep_settings(d)
         if base is not None and theirs is not None:
             for k in sorted(set(base) & set(theirs)):
@@ -302,8 +322,8 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
         results[(r, chi)] = compare(sel[0], sel[1], resamples, seed) if all(sel) else None
     ea, eb = engines
     lines = [f"# clogsim crosscheck: {ea} vs {eb}", "",
-             f"Folder `{os.path.abspath(out_dir)}`"
-             + "".join(f", with `{os.path.abspath(d)}`" for d in with_dirs)
+             f"Folder `{out_dir}`"
+             + "".join(f", with `{d}`" for d in with_dirs)
              + f": {len(runs)} runs.", ""]
     if lacking:
         lines += [f"**No results for {', '.join(lacking)}**: nothing to compare yet.", ""]
@@ -318,7 +338,8 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
         "one run are correlated (clogs come in bursts), so this p-value is optimistic.",
         f"* Verdict **differ** if the Mann-Whitney p < {ALPHA_MW:g}, or the two 95 % "
         f"intervals do not overlap, or the Kolmogorov-Smirnov p < {ALPHA_KS:g}; **agree** "
-        "otherwise; **incomplete** when an engine has no runs of the configuration.",
+        "otherwise; **incomplete** when an engine has no runs of the configuration; "
+        f"**preliminary** beside it when an engine has fewer than {MIN_REALIZATIONS}.",
         "* N_arch: arches removed per run, mean ± sample standard deviation.", "",
         "## Per configuration", "",
         f"| r | chi | runs {ea} / {eb} | median Q_tilde {ea} [95 % CI] | "
@@ -346,12 +367,18 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
         na = f"{cd.fmt(a['n_arch'][0], 2)} ± {cd.fmt(a['n_arch'][1], 2)}"
         nb = f"{cd.fmt(b['n_arch'][0], 2)} ± {cd.fmt(b['n_arch'][1], 2)}"
         lines.append(f"| {r:g} | {chi:g} | {a['n']} / {b['n']} | {cell(a)} | {cell(b)} | "
-                     f"{mw} | {ks} | {na} | {nb} | {res['verdict']} |")
+                     f"{mw} | {ks} | {na} | {nb} | {res['verdict']}"
+                     f"{' (preliminary)' if res['preliminary'] else ''} |")
         why = "; ".join(res["reasons"])
         if res["mw_min_p"] >= ALPHA_MW:
             why += (f"; with {a['qt'].size} + {b['qt'].size} realizations the Mann-Whitney "
                     f"p cannot go below {res['mw_min_p']:.2g}")
-        verdicts.append(f"r = {r:g}, chi = {chi:g}: **{res['verdict']}** ({why})")
+        verdict = res["verdict"]
+        if res["preliminary"]:
+            verdict += ", preliminary"
+            why += (f"; fewer than {MIN_REALIZATIONS} realizations of an engine "
+                    f"({a['n']} / {b['n']}): its bootstrap interval is hardly an interval")
+        verdicts.append(f"r = {r:g}, chi = {chi:g}: **{verdict}** ({why})")
     lines += ["", "## Verdicts", ""] + [f"* {v}" for v in verdicts]
     lines += ["", "## The paper's headline numbers (Box2D) beside ours", "",
               f"| quantity | paper | {ea} | {eb} |", "|---|---|---|---|"]
@@ -360,7 +387,7 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
     lines += ["", "(\"-\": the configuration is not in this cross-check. Q_P needs chi = 0 "
               "in --chi.)", ""]
     figs = [p for p in survival_figure({k: v for k, v in results.items()}, engines,
-                                       os.path.join(out_dir, "figures"))]
+                                       os.path.join(out_dir, "figures"), runs)]
     lines += ["## Survival functions", "",
               "![survival functions](figures/crosscheck_survival.png)", "",
               "*P(dt >= tau) of the gaps between exits of original disks, pooled over "
