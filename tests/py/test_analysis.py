@@ -423,7 +423,8 @@ class ThroughTheBinaryTest(unittest.TestCase):
             with open(os.path.join(out, "crosscheck.md")) as f:
                 report = f.read()
             self.assertIn("| 0.4 | 0 | 2 / 2 |", report)
-            self.assertRegex(report, r"r = 0\.4, chi = 0: \*\*(agree|differ)\*\*")
+            # Two realizations per engine: a verdict, marked preliminary.
+            self.assertRegex(report, r"r = 0\.4, chi = 0: \*\*(agree|differ), preliminary\*\*")
         finally:
             shutil.rmtree(out, ignore_errors=True)
 
