@@ -256,6 +256,38 @@ class CrosscheckTest(unittest.TestCase):
         lo, hi = cd.bootstrap_median_ci([2.0, 2.2, 2.6, 3.0])
         self.assertIn(f"2.4000 [{lo:.4f}, {hi:.4f}]", text)
 
+    def test_arches_are_compared_side_by_side(self):
+        from scipy import stats
+
+        def shaped(n_disks, max_angle):
+            a = arch(0, max_angle)
+            a["disks"] = [{"id": k} for k in range(n_disks)]
+            return a
+
+        box = [[shaped(3, 150.0), shaped(3, 190.0)], [shaped(4, 170.0), shaped(2, 0.0)]]
+        box[1][1]["max_angle_deg"] = None  # two disks: no inner angle
+        edmd = [[shaped(3, 160.0)], [shaped(5, 175.0), shaped(3, 165.0)]]
+        unfound = dict(shaped(3, 100.0), found=False)  # skipped, as in analyze
+        rows = []
+        for engine, per_run in (("box2d", box), ("edmd", edmd)):
+            for i, records in enumerate(per_run):
+                rows.append(write_run(self.dir, engine, 0.4, 0.4, i, 3.0, 2.0, len(records),
+                                      0.0, arch_records=records + [unfound]))
+        write_results(self.dir, rows)
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        text = self.report()
+        # box2d: 4 arches of 3, 3, 4, 2 disks; angles 150, 190, 170 (quartiles 160, 170, 180),
+        # one weak of three. edmd: 3 arches of 3, 5, 3 disks; angles 160, 175, 165.
+        ks = stats.ks_2samp([150.0, 190.0, 170.0], [160.0, 175.0, 165.0])
+        self.assertIn("| 0.4 | 0.4 | 4 / 3 | 3.00 / 3.67 | 170.0 [160.0, 180.0] | "
+                      f"165.0 [162.5, 170.0] | 33 % / 0 % | {ks.statistic:.3f}, "
+                      f"{ks.pvalue:.3g} |", text)
+        self.assertIn("![arch angles](figures/crosscheck_arch_angles.png)", text)
+        for ext in ("png", "svg"):
+            self.assertTrue(os.path.isfile(
+                os.path.join(self.dir, "figures", f"crosscheck_arch_angles.{ext}")))
+
     def test_with_adds_another_sweep_if_it_is_the_same_experiment(self):
         other = os.path.join(self.dir, "other")
         os.makedirs(other)

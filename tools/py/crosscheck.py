@@ -24,7 +24,9 @@
    (The gaps of one run are not independent, clogs come in bursts, so the KS p-value is
    optimistic; with thousands of gaps it also flags small differences. It is part of the
    verdict because the survival function is one of the paper's results.) Then the paper's
-   headline numbers beside ours.
+   headline numbers beside ours, and the removed arches side by side (crosscheck_arches.py:
+   disks per arch, the largest branch-vector angle, weak arches;
+   DIR/figures/crosscheck_arch_angles.{png,svg}).
 3. --with SWEEP_DIR adds the finished runs of another sweep folder to the report (for example
    the event-driven realizations of a sweep of its own, which take hours each): refused unless
    its sweep.ini has the same settings but the engines' own, every seed is the same for the
@@ -45,6 +47,7 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import clogsim_data as cd  # noqa: E402
+import crosscheck_arches  # noqa: E402
 
 ALPHA_MW = 0.01
 ALPHA_KS = 0.01
@@ -386,13 +389,24 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
         lines.append(f"| {quantity} | {paper} | " + " | ".join(ours) + " |")
     lines += ["", "(\"-\": the configuration is not in this cross-check. Q_P needs chi = 0 "
               "in --chi.)", ""]
+    figures_dir = os.path.join(out_dir, "figures")
     figs = [p for p in survival_figure({k: v for k, v in results.items()}, engines,
-                                       os.path.join(out_dir, "figures"), runs)]
+                                       figures_dir, runs)]
     lines += ["## Survival functions", "",
               "![survival functions](figures/crosscheck_survival.png)", "",
               "*P(dt >= tau) of the gaps between exits of original disks, pooled over "
               "realizations, both engines overlaid, one panel per configuration* "
               "([SVG](figures/crosscheck_survival.svg))", ""]
+    arch_lines, arch_results = crosscheck_arches.section(runs, engines, configs)
+    lines += arch_lines
+    arch_figs = crosscheck_arches.figure(arch_results, engines, figures_dir, ENGINE_COLOURS,
+                                         ENGINE_STYLES)
+    if arch_figs:
+        figs += arch_figs
+        lines += ["![arch angles](figures/crosscheck_arch_angles.png)", "",
+                  "*The fraction of removed arches whose largest inner angle is at most theta, "
+                  "both engines overlaid, one panel per configuration* "
+                  "([SVG](figures/crosscheck_arch_angles.svg))", ""]
     path = os.path.join(out_dir, REPORT_NAME)
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines).rstrip() + "\n")
