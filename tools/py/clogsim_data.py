@@ -58,6 +58,10 @@ class DataError(Exception):
     """A sweep folder that cannot be analysed (missing, empty, malformed): exit status 2."""
 
 
+class NoFinishedRuns(DataError):
+    """A sweep folder whose results.csv has no row yet (its sweep is still running)."""
+
+
 RESULT_COLUMNS = ("engine", "r", "chi", "realization", "seed", "Q", "Q_tilde", "exits_original",
                   "exits_added", "arches_removed", "added_per_arch", "wall_seconds", "events")
 _FLOAT_COLUMNS = ("r", "chi", "Q", "Q_tilde", "added_per_arch", "wall_seconds")
@@ -183,7 +187,7 @@ def load_sweep(directory: str) -> list[Run]:
         run.folder = folders.get(key(run.engine, run.r, run.chi, run.realization))
         runs.append(run)
     if not runs:
-        raise DataError(f"{path}: no results (no finished run yet)")
+        raise NoFinishedRuns(f"{path}: no results (no finished run yet)")
     return runs
 
 

@@ -282,9 +282,7 @@ def load_runs(out_dir, with_dirs):
             continue
         try:
             more = cd.load_sweep(d)
-        except cd.DataError as e:
-            if "no finished run yet" not in str(e):
-                raise
+        except cd.NoFinishedRuns:
             sys.stderr.write(f"clogsim crosscheck: --with {d}: no finished run yet\n")
             continue
         theirs = sweep_settings(d)
