@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/settings.hpp"
+#include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 
@@ -97,12 +98,7 @@ TEST(BadInput, BadEngineAndMissingConfig) {
                  "cannot read config file '/nonexistent/clogsim.ini'");
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::slurp;
 
 std::string egress_of(const std::string& seed, const std::string& tag) {
   const fs::path out = fs::temp_directory_path() / ("clogsim_cli_det_" + tag);

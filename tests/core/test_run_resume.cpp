@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/settings.hpp"
+#include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "tools/realization.hpp"
 
@@ -21,12 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::slurp;
 
 void configure(Configuration& c, const fs::path& out) {
   for (const char* a : {"run.engine=edmd", "run.duration=2", "run.seed=5", "run.frames=0.5",
@@ -81,12 +77,7 @@ TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
   const std::string cp_bytes = slurp(cp_file);
   const std::string egress_cut = slurp(base / "stopped" / "egress.csv");
   auto rewrite = [&](auto change) {
-    nlohmann::json cp = nlohmann::json::from_cbor(cp_bytes);
-    change(cp["settings"]);
-    const auto bytes = nlohmann::json::to_cbor(cp);
-    std::ofstream(cp_file, std::ios::binary | std::ios::trunc)
-        .write(reinterpret_cast<const char*>(bytes.data()),
-               static_cast<std::streamsize>(bytes.size()));
+    test_support::write_checkpoint_with_settings(cp_file, cp_bytes, change);
   };
   rewrite([](nlohmann::json& s) { s["edmd"]["tc"] = 1e-6; });
   try {

@@ -12,6 +12,7 @@
 
 #include "core/scene_io.hpp"
 #include "core/settings.hpp"
+#include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "validation/box2d/box2d_engine.hpp"
 
@@ -59,12 +60,7 @@ fs::path temp_file(const std::string& name, const std::string& text) {
   return p;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::slurp;
 
 void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.gravity, b.gravity);

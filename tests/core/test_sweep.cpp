@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "core/settings.hpp"
+#include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 #include "tools/sweep.hpp"
@@ -43,17 +44,9 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-fs::path write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
-}
+using test_support::write;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::slurp;
 
 /// results.csv without its last column (wall_seconds).
 std::string deterministic_part(const fs::path& csv) {
@@ -298,12 +291,8 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
   // A checkpoint of other settings (as from another clogsim) is an error: nothing is redone or cut.
   const std::string cp_bytes = slurp(run / "checkpoint.cbor"),
                     egress_cut = slurp(run / "egress.csv");
-  {
-    nlohmann::json cp = nlohmann::json::from_cbor(cp_bytes);
-    cp["settings"]["edmd"]["sleep_speed"] = 2e-3;
-    const auto bytes = nlohmann::json::to_cbor(cp);
-    write(run / "checkpoint.cbor", std::string(bytes.begin(), bytes.end()));
-  }
+  test_support::write_checkpoint_with_settings(run / "checkpoint.cbor", cp_bytes,
+                                               [](auto& s) { s["edmd"]["sleep_speed"] = 2e-3; });
   EXPECT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 1);
   EXPECT_EQ(slurp(run / "egress.csv"), egress_cut);
   write(run / "checkpoint.cbor", cp_bytes);
