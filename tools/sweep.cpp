@@ -679,6 +679,7 @@ int mpi_world_size_from_env() {
 const char* kSweepHelp =
     "clogsim sweep SWEEP_CONFIG --out DIR [--jobs N] [--shard K/N]\n"
     "clogsim sweep --merge DIR\n"
+    "clogsim sweep --status DIR\n"
     "mpirun -np P clogsim sweep SWEEP_CONFIG --out DIR [--shard K/N]   (built with CLOGSIM_MPI)\n"
     "\n"
     "Runs every realization of engines x size_ratios x mixing_ratios (chi = 0 once per engine),\n"
@@ -712,6 +713,9 @@ int sweep_command(const std::vector<std::string>& args) {
       "i mod N = K - 1; K from 1 to N (Slurm array task ids 1..N, GNU parallel {#}).\n"
       "Shards write no results.csv: merge them")(
       "merge", po::value<std::string>(), "DIR: rebuild DIR/results.csv from all run folders")(
+      "status", po::value<std::string>(),
+      "DIR: print how far every realization has got (a Markdown table; safe beside a\n"
+      "running sweep) and the core-hours the rest needs at the pace so far")(
       "mpi", "use MPI even if the launcher is not recognised (built with CLOGSIM_MPI)")(
       "log-every", po::value<double>()->default_value(600.0),
       "off a terminal, print every this many seconds how far each running realization has\n"
@@ -719,6 +723,17 @@ int sweep_command(const std::vector<std::string>& args) {
   const po::variables_map vm = parse_arguments(args, opts, "config", "sweep config");
   if (vm.count("help")) {
     std::cout << opts << "\n";
+    return 0;
+  }
+  if (vm.count("status")) {
+    if (vm.count("config") || vm.count("out") || vm.count("shard") || vm.count("merge"))
+      throw SettingsError(
+          "sweep --status DIR takes no config, --out, --shard or --merge: it reads "
+          "DIR/sweep.ini");
+    const fs::path dir = vm["status"].as<std::string>();
+    if (!fs::exists(dir / "sweep.ini"))
+      throw SettingsError("--status " + dir.string() + ": no sweep.ini there (not a sweep folder)");
+    std::cout << status_table(sweep_status(*SweepPlan::load(dir / "sweep.ini"), dir));
     return 0;
   }
   if (vm.count("merge")) {

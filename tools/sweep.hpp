@@ -15,6 +15,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -95,6 +96,30 @@ std::vector<std::size_t> pending_items(const SweepPlan& plan, const std::filesys
 /// Runs one realization in this process: 0 done, 130 interrupted, 1 failed (message on stderr).
 int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const std::filesystem::path& dir,
                    const std::atomic<bool>* stop);
+
+/// One row of `clogsim sweep --status DIR` (tools/sweep_status.cpp): how far a realization's run
+/// folder has got. NaN / -1: not known (no summary.json yet).
+struct RealizationStatus {
+  std::string name;
+  /// "done", "partial, resumable" (an edmd checkpoint), "partial, to redo", "starting or
+  /// settling", "not started", or "other settings: ..." (a folder the sweep would refuse)
+  std::string state;
+  double reached = std::nan("");   ///< simulated seconds of discharge in its summary.json
+  double duration = std::nan("");  ///< the sweep's run.duration [s]
+  long exits_original = -1, exits_added = -1, arches = -1;
+  double q = std::nan(""), q_tilde = std::nan(""), wall = std::nan(""), events = std::nan("");
+  bool checkpoint = false;
+};
+/// Every realization of the plan, in canonical order, as its folder in DIR stands. Reads only.
+std::vector<RealizationStatus> sweep_status(const SweepPlan& plan,
+                                            const std::filesystem::path& dir);
+/// Core-seconds the unfinished realizations still need at the pace so far (wall / reached, the
+/// settling included: the mean over the finished realizations, or if none has finished over the
+/// partial ones): a partial, resumable one for the discharge left, any other for the whole
+/// duration. NaN if no realization has reached t > 0.
+double remaining_core_seconds(const std::vector<RealizationStatus>& rows);
+/// The rows as a Markdown table, then one line: done / total, wall seconds spent, core-hours left.
+std::string status_table(const std::vector<RealizationStatus>& rows);
 
 /// How far a running realization has got: simulated seconds of discharge `t` after `wall`
 /// seconds of wall time (settling included, over every process that has run it).

@@ -324,6 +324,71 @@ TEST(Sweep, EtaFromTheRunningRealizations) {
   EXPECT_DOUBLE_EQ(eta_from_running({{100.0, 700.0}}, 0, 100.0), 0.0);  // about to finish
 }
 
+TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
+  const fs::path dir = scratch("status");
+  const fs::path ini = write(dir / "tiny.ini",
+                             "[run]\nduration = 2\n[experiment]\nn_disks = 30\nsettle_time = 0.5\n"
+                             "[sweep]\nengines = box2d\nsize_ratios = 0.4\nmixing_ratios = 0, 0.4\n"
+                             "realizations = 3\nbase_seed = 7\n");
+  const fs::path out = dir / "out";
+  ASSERT_EQ(run({"sweep", ini, "--out", out}, dir / "log.txt"), 0) << slurp(dir / "log.txt");
+  // Stage every state: chi = 0 #0 and #2 stay done; #1 reached 0.5 s in 30 wall s (a partial
+  // summary), first without a checkpoint, then with one; chi = 0.4 #0 is gone; #1 has another
+  // setting in its config.ini; #2 stays done.
+  const fs::path runs = out / "runs";
+  auto edit_summary = [&](const std::string& name, auto change) {
+    auto j = nlohmann::json::parse(slurp(runs / name / "summary.json"));
+    change(j);
+    write(runs / name / "summary.json", j.dump());
+  };
+  edit_summary("box2d_r0.4_chi0_1", [](nlohmann::json& j) {
+    j["complete"] = false;
+    j["duration"] = 0.5;
+    j["wall_seconds"] = 30.0;
+  });
+  edit_summary("box2d_r0.4_chi0_0", [](nlohmann::json& j) { j["wall_seconds"] = 10.0; });
+  edit_summary("box2d_r0.4_chi0_2", [](nlohmann::json& j) { j["wall_seconds"] = 20.0; });
+  edit_summary("box2d_r0.4_chi0.4_2", [](nlohmann::json& j) { j["wall_seconds"] = 30.0; });
+  fs::remove_all(runs / "box2d_r0.4_chi0.4_0");
+  {
+    std::string cfg = slurp(runs / "box2d_r0.4_chi0.4_1" / "config.ini");
+    const auto at = cfg.find("settle_time = 0.5");
+    ASSERT_NE(at, std::string::npos) << cfg;
+    write(runs / "box2d_r0.4_chi0.4_1" / "config.ini", cfg.replace(at, 17, "settle_time = 0.7"));
+  }
+  const auto plan = SweepPlan::load(out / "sweep.ini");
+  auto rows = sweep_status(*plan, out);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows[0].state, "done");
+  EXPECT_EQ(rows[1].state, "partial, to redo");
+  EXPECT_DOUBLE_EQ(rows[1].reached, 0.5);
+  EXPECT_EQ(rows[3].state, "not started");
+  EXPECT_EQ(rows[4].state.rfind("other settings: ", 0), 0u) << rows[4].state;
+  EXPECT_NE(rows[4].state.find("settle_time"), std::string::npos) << rows[4].state;
+  EXPECT_EQ(rows[5].state, "done");
+  // Pace: the finished ones, 10, 20 and 30 wall s over 2 s each: 10 s per simulated second.
+  // Partial to redo, not started, other settings: 3 x 2 s x 10 s/s.
+  EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 60.0);
+  write(runs / "box2d_r0.4_chi0_1" / "checkpoint.cbor", "a checkpoint");
+  rows = sweep_status(*plan, out);
+  EXPECT_EQ(rows[1].state, "partial, resumable");
+  EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 1.5 * 10.0 + 40.0);  // the 1.5 s left of #1
+  const std::string table = status_table(rows);
+  EXPECT_NE(table.find("| box2d_r0.4_chi0_1 | partial, resumable | 0.5 of 2 | "), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| box2d_r0.4_chi0.4_0 | not started | - of 2 | - |"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("3 of 6 realizations done; 90 wall seconds"), std::string::npos) << table;
+  EXPECT_NE(table.find("about 0.0153 core-hours"), std::string::npos) << table;  // 55 s
+  // No partial with a pace and nothing finished: the cost is unknown, and said so.
+  EXPECT_TRUE(std::isnan(remaining_core_seconds({})));
+  // Through the command line; a folder that is not a sweep is refused.
+  EXPECT_EQ(sweep_command({"--status", out.string()}), 0);
+  EXPECT_THROW(sweep_command({"--status", dir.string()}), SettingsError);
+  EXPECT_THROW(sweep_command({"--status", out.string(), "--merge", out.string()}), SettingsError);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 TEST(Sweep, LogsTheProgressOfRunningRealizations) {
   const fs::path dir = scratch("log_every");
   const fs::path ini = write(dir / "tiny.ini",

@@ -1,0 +1,135 @@
+// `clogsim sweep --status DIR`: how far every realization of a sweep has got, read from its run
+// folder (summary.json is rewritten every simulated second of the discharge, checkpoint.cbor kept
+// while an event-driven run is unfinished), as a Markdown table, with what the rest costs at the
+// pace so far. Reads only: safe beside a running sweep.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "tools/sweep.hpp"
+
+namespace clogsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string number(double v, const char* format) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::path& dir) {
+  const double duration = plan.settings_json()["run"]["duration"].get<double>();
+  std::vector<RealizationStatus> rows;
+  for (const SweepItem& item : plan.items()) {
+    RealizationStatus s;
+    s.name = item.name;
+    s.duration = duration;
+    std::string why;
+    const RunState state = run_state(plan, item, dir, &why);
+    const fs::path run = dir / "runs" / item.name;
+    s.checkpoint = fs::exists(run / "checkpoint.cbor");
+    if (state == RunState::kMismatch) {
+      s.state = "other settings: " + why;
+    } else if (state == RunState::kMissing) {
+      s.state = "not started";
+    } else {
+      try {
+        const auto j = nlohmann::json::parse(read_file(run / "summary.json"));
+        s.reached = j.at("duration").get<double>();
+        s.exits_original = j.at("exits_original").get<long>();
+        s.exits_added = j.at("exits_added").get<long>();
+        s.q = j.at("Q").get<double>();
+        s.q_tilde = j.at("Q_tilde").get<double>();
+        s.arches = j.at("arches_removed").get<long>();
+        s.wall = j.at("wall_seconds").get<double>();
+        if (j.contains("counters") && j["counters"].contains("events_total"))
+          s.events = j["counters"]["events_total"].get<double>();
+        else if (j.contains("counters") && j["counters"].contains("steps"))
+          s.events = j["counters"]["steps"].get<double>();
+      } catch (const std::exception&) {
+        s.reached = std::numeric_limits<double>::quiet_NaN();
+      }
+      if (state == RunState::kComplete)
+        s.state = "done";
+      else if (!std::isfinite(s.reached))
+        s.state = "starting or settling";  // no summary before the first second of discharge
+      else
+        s.state = s.checkpoint ? "partial, resumable" : "partial, to redo";
+    }
+    rows.push_back(s);
+  }
+  return rows;
+}
+
+double remaining_core_seconds(const std::vector<RealizationStatus>& rows) {
+  // The pace (wall seconds per simulated second, the settling included): the mean over the
+  // finished realizations, or if none has finished, over the partial ones (early on biased
+  // high by the settling).
+  double sum[2] = {0.0, 0.0};
+  int count[2] = {0, 0};
+  for (const auto& r : rows)
+    if (std::isfinite(r.reached) && r.reached > 0.0 && std::isfinite(r.wall)) {
+      const int done = r.state == "done";
+      sum[done] += r.wall / r.reached;
+      ++count[done];
+    }
+  const int k = count[1] > 0 ? 1 : 0;
+  if (count[k] == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double pace = sum[k] / count[k];
+  double rest = 0.0;
+  for (const auto& r : rows) {
+    if (r.state == "done") continue;
+    const bool resumes = r.state == "partial, resumable" && r.reached > 0.0;
+    rest += pace * (resumes ? r.duration - r.reached : r.duration);
+  }
+  return rest;
+}
+
+std::string status_table(const std::vector<RealizationStatus>& rows) {
+  std::string out =
+      "| realization | state | reached [s] | exits (original + added) | Q so far [1/s] | "
+      "Q_tilde so far [1/s] | arches removed | wall [s] | events |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  std::size_t done = 0;
+  double wall = 0.0;
+  for (const auto& r : rows) {
+    done += r.state == "done";
+    if (std::isfinite(r.wall)) wall += r.wall;
+    const std::string exits = r.exits_original < 0 ? "-"
+                                                   : std::to_string(r.exits_original) + " + " +
+                                                         std::to_string(r.exits_added);
+    out += "| " + r.name + " | " + r.state + " | " + number(r.reached, "%.1f") + " of " +
+           number(r.duration, "%g") + " | " + exits + " | " + number(r.q, "%.3f") + " | " +
+           number(r.q_tilde, "%.3f") + " | " +
+           (r.arches < 0 ? std::string("-") : std::to_string(r.arches)) + " | " +
+           number(r.wall, "%.0f") + " | " + number(r.events, "%.3g") + " |\n";
+  }
+  const double rest = remaining_core_seconds(rows);
+  out += "\n" + std::to_string(done) + " of " + std::to_string(rows.size()) +
+         " realizations done; " + number(wall, "%.0f") +
+         " wall seconds spent on them (over every process that ran them)";
+  if (done < rows.size())
+    out += "; the rest needs about " + number(rest / 3600.0, "%.3g") +
+           " core-hours at the pace so far (the mean wall time per simulated second of the "
+           "finished realizations, or of the partial ones if none has finished)";
+  return out + ".\n";
+}
+
+}  // namespace clogsim
