@@ -97,18 +97,27 @@ std::vector<std::size_t> pending_items(const SweepPlan& plan, const std::filesys
 int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const std::filesystem::path& dir,
                    const std::atomic<bool>* stop);
 
-/// One row of `clogsim sweep --status DIR` (tools/sweep_status.cpp): how far a realization's run
-/// folder has got. NaN / -1: not known (no summary.json yet).
+/// How far a realization's run folder has got (`clogsim sweep --status`).
+enum class Progress {
+  kDone,              ///< complete, with the sweep's settings
+  kPartialResumable,  ///< a summary short of the duration and an edmd checkpoint to continue from
+  kPartialRedo,       ///< a summary short of the duration, no checkpoint: the sweep redoes it
+  kStarting,          ///< a folder without a readable summary yet (deposit or settling)
+  kNotStarted,        ///< no folder
+  kOtherSettings,     ///< its config.ini is not the sweep's: the sweep would refuse it
+};
+const char* to_string(Progress p);
+
+/// One row of `clogsim sweep --status DIR` (tools/sweep_status.cpp). NaN / -1: not known (no
+/// summary.json yet).
 struct RealizationStatus {
   std::string name;
-  /// "done", "partial, resumable" (an edmd checkpoint), "partial, to redo", "starting or
-  /// settling", "not started", or "other settings: ..." (a folder the sweep would refuse)
-  std::string state;
+  Progress progress = Progress::kNotStarted;
+  std::string why;                 ///< for kOtherSettings: the first differing setting
   double reached = std::nan("");   ///< simulated seconds of discharge in its summary.json
   double duration = std::nan("");  ///< the sweep's run.duration [s]
   long exits_original = -1, exits_added = -1, arches = -1;
   double q = std::nan(""), q_tilde = std::nan(""), wall = std::nan(""), events = std::nan("");
-  bool checkpoint = false;
 };
 /// Every realization of the plan, in canonical order, as its folder in DIR stands. Reads only.
 std::vector<RealizationStatus> sweep_status(const SweepPlan& plan,

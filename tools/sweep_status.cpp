@@ -34,6 +34,24 @@ std::string number(double v, const char* format) {
 
 }  // namespace
 
+const char* to_string(Progress p) {
+  switch (p) {
+    case Progress::kDone:
+      return "done";
+    case Progress::kPartialResumable:
+      return "partial, resumable";
+    case Progress::kPartialRedo:
+      return "partial, to redo";
+    case Progress::kStarting:
+      return "starting or settling";
+    case Progress::kNotStarted:
+      return "not started";
+    case Progress::kOtherSettings:
+      return "other settings";
+  }
+  return "?";
+}
+
 std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::path& dir) {
   const double duration = plan.settings_json()["run"]["duration"].get<double>();
   std::vector<RealizationStatus> rows;
@@ -44,11 +62,11 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
     std::string why;
     const RunState state = run_state(plan, item, dir, &why);
     const fs::path run = dir / "runs" / item.name;
-    s.checkpoint = fs::exists(run / "checkpoint.cbor");
     if (state == RunState::kMismatch) {
-      s.state = "other settings: " + why;
+      s.progress = Progress::kOtherSettings;
+      s.why = why;
     } else if (state == RunState::kMissing) {
-      s.state = "not started";
+      s.progress = Progress::kNotStarted;
     } else {
       try {
         const auto j = nlohmann::json::parse(read_file(run / "summary.json"));
@@ -67,11 +85,12 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
         s.reached = std::numeric_limits<double>::quiet_NaN();
       }
       if (state == RunState::kComplete)
-        s.state = "done";
-      else if (!std::isfinite(s.reached))
-        s.state = "starting or settling";  // no summary before the first second of discharge
+        s.progress = Progress::kDone;
+      else if (!std::isfinite(s.reached))  // no summary before the first second of discharge
+        s.progress = Progress::kStarting;
       else
-        s.state = s.checkpoint ? "partial, resumable" : "partial, to redo";
+        s.progress = fs::exists(run / "checkpoint.cbor") ? Progress::kPartialResumable
+                                                         : Progress::kPartialRedo;
     }
     rows.push_back(s);
   }
@@ -86,7 +105,7 @@ double remaining_core_seconds(const std::vector<RealizationStatus>& rows) {
   int count[2] = {0, 0};
   for (const auto& r : rows)
     if (std::isfinite(r.reached) && r.reached > 0.0 && std::isfinite(r.wall)) {
-      const int done = r.state == "done";
+      const int done = r.progress == Progress::kDone;
       sum[done] += r.wall / r.reached;
       ++count[done];
     }
@@ -95,8 +114,8 @@ double remaining_core_seconds(const std::vector<RealizationStatus>& rows) {
   const double pace = sum[k] / count[k];
   double rest = 0.0;
   for (const auto& r : rows) {
-    if (r.state == "done") continue;
-    const bool resumes = r.state == "partial, resumable" && r.reached > 0.0;
+    if (r.progress == Progress::kDone) continue;
+    const bool resumes = r.progress == Progress::kPartialResumable && r.reached > 0.0;
     rest += pace * (resumes ? r.duration - r.reached : r.duration);
   }
   return rest;
@@ -110,12 +129,14 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
   std::size_t done = 0;
   double wall = 0.0;
   for (const auto& r : rows) {
-    done += r.state == "done";
+    done += r.progress == Progress::kDone;
     if (std::isfinite(r.wall)) wall += r.wall;
     const std::string exits = r.exits_original < 0 ? "-"
                                                    : std::to_string(r.exits_original) + " + " +
                                                          std::to_string(r.exits_added);
-    out += "| " + r.name + " | " + r.state + " | " + number(r.reached, "%.1f") + " of " +
+    const std::string state =
+        to_string(r.progress) + std::string(r.why.empty() ? "" : ": " + r.why);
+    out += "| " + r.name + " | " + state + " | " + number(r.reached, "%.1f") + " of " +
            number(r.duration, "%g") + " | " + exits + " | " + number(r.q, "%.3f") + " | " +
            number(r.q_tilde, "%.3f") + " | " +
            (r.arches < 0 ? std::string("-") : std::to_string(r.arches)) + " | " +

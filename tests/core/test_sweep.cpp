@@ -359,19 +359,19 @@ TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
   const auto plan = SweepPlan::load(out / "sweep.ini");
   auto rows = sweep_status(*plan, out);
   ASSERT_EQ(rows.size(), 6u);
-  EXPECT_EQ(rows[0].state, "done");
-  EXPECT_EQ(rows[1].state, "partial, to redo");
+  EXPECT_EQ(rows[0].progress, Progress::kDone);
+  EXPECT_EQ(rows[1].progress, Progress::kPartialRedo);
   EXPECT_DOUBLE_EQ(rows[1].reached, 0.5);
-  EXPECT_EQ(rows[3].state, "not started");
-  EXPECT_EQ(rows[4].state.rfind("other settings: ", 0), 0u) << rows[4].state;
-  EXPECT_NE(rows[4].state.find("settle_time"), std::string::npos) << rows[4].state;
-  EXPECT_EQ(rows[5].state, "done");
+  EXPECT_EQ(rows[3].progress, Progress::kNotStarted);
+  EXPECT_EQ(rows[4].progress, Progress::kOtherSettings);
+  EXPECT_NE(rows[4].why.find("settle_time"), std::string::npos) << rows[4].why;
+  EXPECT_EQ(rows[5].progress, Progress::kDone);
   // Pace: the finished ones, 10, 20 and 30 wall s over 2 s each: 10 s per simulated second.
   // Partial to redo, not started, other settings: 3 x 2 s x 10 s/s.
   EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 60.0);
   write(runs / "box2d_r0.4_chi0_1" / "checkpoint.cbor", "a checkpoint");
   rows = sweep_status(*plan, out);
-  EXPECT_EQ(rows[1].state, "partial, resumable");
+  EXPECT_EQ(rows[1].progress, Progress::kPartialResumable);
   EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 1.5 * 10.0 + 40.0);  // the 1.5 s left of #1
   const std::string table = status_table(rows);
   EXPECT_NE(table.find("| box2d_r0.4_chi0_1 | partial, resumable | 0.5 of 2 | "), std::string::npos)
