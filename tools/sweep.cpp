@@ -59,13 +59,6 @@ std::string shortest(double v) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// Settings JSON ({section: {name: value}}) without the keys a sweep sets per realization.
 nlohmann::json comparable(nlohmann::json j) {
   for (const auto& [key, by] : kPerRealization) {
@@ -108,6 +101,13 @@ extern "C" void on_stop_signal(int) {
 }
 
 }  // namespace
+
+std::string read_text_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 void SweepSettings::describe(SettingsRegistry& r) {
   r.add("sweep.engines", &engines, "comma list of engines (box2d, edmd)");
@@ -281,7 +281,7 @@ RunState run_state(const SweepPlan& plan, const SweepItem& item, const fs::path&
   const std::string diff = first_difference(g, w, "its config.ini", "the sweep");
   if (!diff.empty()) return say(RunState::kMismatch, diff);
   try {
-    const auto s = nlohmann::json::parse(slurp(run / "summary.json"));
+    const auto s = nlohmann::json::parse(read_text_file(run / "summary.json"));
     if (!s.value("complete", false) || s.value("interrupted", true))
       return say(RunState::kIncomplete, "not complete");
   } catch (const std::exception&) {
@@ -338,7 +338,7 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
       missing.push_back(item.name);
       continue;
     }
-    const auto s = nlohmann::json::parse(slurp(dir / "runs" / item.name / "summary.json"));
+    const auto s = nlohmann::json::parse(read_text_file(dir / "runs" / item.name / "summary.json"));
     const auto& c = s["counters"];
     std::string events;
     for (const char* k : {"events_total", "steps", "events"})
@@ -444,7 +444,8 @@ void SweepProgress::finished(const SweepItem& item, int status) {
     ++done_;
     ++ran_;
     try {
-      const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / item.name / "summary.json"));
+      const auto s =
+          nlohmann::json::parse(read_text_file(dir_ / "runs" / item.name / "summary.json"));
       char buf[128];
       std::snprintf(buf, sizeof buf, "Q=%.4f /s  arches=%ld  wall=%.1f s", s["Q"].get<double>(),
                     s["arches_removed"].get<long>(), s["wall_seconds"].get<double>());
@@ -509,7 +510,7 @@ std::vector<RunningPace> SweepProgress::running_paces() const {
   for (const auto& name : running_) {
     RunningPace p;  // t = 0: no summary before the first second of discharge
     try {
-      const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / name / "summary.json"));
+      const auto s = nlohmann::json::parse(read_text_file(dir_ / "runs" / name / "summary.json"));
       p = {s["duration"].get<double>(), s["wall_seconds"].get<double>()};
     } catch (const std::exception&) {
     }
@@ -526,7 +527,7 @@ void SweepProgress::log_running() {
   for (const auto& name : running_) {
     std::string at = "starting or settling";  // no summary before the first second of discharge
     try {
-      const auto s = nlohmann::json::parse(slurp(dir_ / "runs" / name / "summary.json"));
+      const auto s = nlohmann::json::parse(read_text_file(dir_ / "runs" / name / "summary.json"));
       const double t = s["duration"].get<double>(), wall = s["wall_seconds"].get<double>();
       char buf[128];
       std::snprintf(buf, sizeof buf, "t = %.0f of %.0f s, %ld exits", t, duration_,

@@ -27,6 +27,9 @@
 
 namespace clogsim {
 
+/// The whole content of file p ("" if it cannot be opened).
+std::string read_text_file(const std::filesystem::path& p);
+
 /// The [sweep] section of a sweep config.
 struct SweepSettings {
   std::string engines = "edmd";          ///< comma list of engines

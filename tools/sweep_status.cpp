@@ -5,9 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 
 #include "tools/sweep.hpp"
@@ -17,13 +15,6 @@ namespace clogsim {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string number(double v, const char* format) {
   if (!std::isfinite(v)) return "-";
@@ -69,7 +60,7 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
       s.progress = Progress::kNotStarted;
     } else {
       try {
-        const auto j = nlohmann::json::parse(read_file(run / "summary.json"));
+        const auto j = nlohmann::json::parse(read_text_file(run / "summary.json"));
         s.reached = j.at("duration").get<double>();
         s.exits_original = j.at("exits_original").get<long>();
         s.exits_added = j.at("exits_added").get<long>();

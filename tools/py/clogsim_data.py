@@ -378,6 +378,18 @@ def setup_matplotlib():
     return plt
 
 
+def panel_grid(n: int):
+    """(fig, axes) for n panels of one figure, at most 3 to a row, fonts as setup_matplotlib;
+    axes holds the n panels in order (the spare ones of the last row are hidden)."""
+    plt = setup_matplotlib()
+    cols = min(3, n)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])
+
+
 def save_figure(fig, figures_dir: str, name: str) -> list[str]:
     """Saves fig as name.png and name.svg in figures_dir; returns the two paths."""
     os.makedirs(figures_dir, exist_ok=True)

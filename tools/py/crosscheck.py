@@ -210,14 +210,8 @@ def headline_rows(runs, engines):
 def survival_figure(results, engines, figures_dir, runs):
     """One panel per configuration; where only one engine has runs (incomplete), its curve."""
     import numpy as np
-    plt = cd.setup_matplotlib()
-    n = len(results)
-    cols = min(3, n)
-    rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    for ax, ((r, chi), res) in zip(axes.flat, results.items()):
+    fig, axes = cd.panel_grid(len(results))
+    for ax, ((r, chi), res) in zip(axes, results.items()):
         drawn = 0
         for k, (side, engine) in enumerate(zip(("a", "b"), engines)):
             if res is not None:

@@ -87,14 +87,8 @@ def figure(results, engines, figures_dir, colours, styles):
     import numpy as np
     if not results:
         return []
-    plt = cd.setup_matplotlib()
-    n = len(results)
-    cols = min(3, n)
-    rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    for ax, ((r, chi), res) in zip(axes.flat, results.items()):
+    fig, axes = cd.panel_grid(len(results))
+    for ax, ((r, chi), res) in zip(axes, results.items()):
         for k, (side, engine) in enumerate(zip(("a", "b"), engines)):
             v = np.sort(res[side]["angles"])
             if v.size:
