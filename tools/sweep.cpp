@@ -109,6 +109,14 @@ std::string read_text_file(const fs::path& p) {
   return ss.str();
 }
 
+long long event_count(const nlohmann::json& summary) {
+  if (!summary.contains("counters")) return -1;
+  const auto& c = summary["counters"];
+  for (const char* k : {"events_total", "steps", "events"})
+    if (c.contains(k) && c[k].is_number_integer()) return c[k].get<long long>();
+  return -1;
+}
+
 void SweepSettings::describe(SettingsRegistry& r) {
   r.add("sweep.engines", &engines, "comma list of engines (box2d, edmd)");
   r.add("sweep.size_ratios", &size_ratios, "comma list of size ratios r in (0, 1]");
@@ -339,13 +347,8 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
       continue;
     }
     const auto s = nlohmann::json::parse(read_text_file(dir / "runs" / item.name / "summary.json"));
-    const auto& c = s["counters"];
-    std::string events;
-    for (const char* k : {"events_total", "steps", "events"})
-      if (c.contains(k) && c[k].is_number_integer()) {
-        events = std::to_string(c[k].get<long long>());
-        break;
-      }
+    const long long n_events = event_count(s);
+    const std::string events = n_events < 0 ? "" : std::to_string(n_events);
     // Integrity (empty for summaries written before it was recorded): disks that left through a
     // wall, and the deepest overlap relative to the smaller radius.
     std::string escapes, overlap;

@@ -30,6 +30,10 @@ namespace clogsim {
 /// The whole content of file p ("" if it cannot be opened).
 std::string read_text_file(const std::filesystem::path& p);
 
+/// The engine's event count (edmd: "events_total") or step count (box2d: "steps") from the
+/// "counters" of a run's summary.json; -1 if it has none.
+long long event_count(const nlohmann::json& summary);
+
 /// The [sweep] section of a sweep config.
 struct SweepSettings {
   std::string engines = "edmd";          ///< comma list of engines

@@ -68,10 +68,7 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
         s.q_tilde = j.at("Q_tilde").get<double>();
         s.arches = j.at("arches_removed").get<long>();
         s.wall = j.at("wall_seconds").get<double>();
-        if (j.contains("counters") && j["counters"].contains("events_total"))
-          s.events = j["counters"]["events_total"].get<double>();
-        else if (j.contains("counters") && j["counters"].contains("steps"))
-          s.events = j["counters"]["steps"].get<double>();
+        if (const long long n = event_count(j); n >= 0) s.events = double(n);
       } catch (const std::exception&) {
         s.reached = std::numeric_limits<double>::quiet_NaN();
       }
