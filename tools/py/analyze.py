@@ -318,13 +318,13 @@ class Analysis:
             v = np.sort(np.array([x for x in vals if x is not None], dtype=float))
             if v.size == 0:
                 continue
-            weak = np.mean(v > 180) * 100
+            weak = np.mean(v > cd.WEAK_ANGLE) * 100
             # The empirical distribution function, readable at any number of arches.
             ax.step(np.concatenate([[v[0]], v]), np.arange(v.size + 1) / v.size, where="post",
                     color=colours[g], lw=1.6,
-                    label=f"{g}: {v.size} arches, {weak:.0f} % > 180°")
+                    label=f"{g}: {v.size} arches, {weak:.0f} % > {cd.WEAK_ANGLE:g}°")
             drawn += 1
-        ax.axvline(180, color="0.4", ls=":", lw=1.2)
+        ax.axvline(cd.WEAK_ANGLE, color="0.4", ls=":", lw=1.2)
         ax.set_ylim(0, 1.02)
         if drawn:
             ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.16))
@@ -392,7 +392,7 @@ class Analysis:
                 "|---|---|---|---|---|"]
         for g, vals in self.angle_groups(engine).items():
             v = [x for x in vals if x is not None]
-            weak = sum(x > 180 for x in v)
+            weak = sum(x > cd.WEAK_ANGLE for x in v)
             out.append(f"| {g} | {len(vals)} | {len(v)} | {cd.fmt(cd.median(v), 1)} | "
                        f"{weak} ({cd.fmt(100 * weak / len(v) if v else None, 0)} %) |")
         out += ["", "### Integrity", "",

@@ -36,6 +36,10 @@ from dataclasses import dataclass, field
 SYSTEM_PYTHON = "/usr/bin/python3"
 REQUIRED_MODULES = ("numpy", "scipy", "matplotlib")
 
+# [deg] an arch whose largest inner branch-vector angle exceeds this is "weak" (the paper's
+# Fig. 3; core/arch_angles.hpp computes the angles and the "weak" flag of arches.jsonl with it).
+WEAK_ANGLE = 180.0
+
 
 def ensure_scientific_python(script: str) -> None:
     """Make sure numpy, scipy and matplotlib import; otherwise re-run `script` (with the same

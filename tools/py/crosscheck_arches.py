@@ -13,7 +13,7 @@ import math
 
 import clogsim_data as cd
 
-WEAK_ANGLE = 180.0  # [deg] an arch with a larger inner angle is "weak" (the paper's Fig. 3)
+WEAK_ANGLE = cd.WEAK_ANGLE
 
 
 def arch_stats(runs):
