@@ -23,6 +23,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PY = os.path.normpath(os.path.join(HERE, "..", "..", "tools", "py"))
 sys.path.insert(0, PY)
 import clogsim_data as cd  # noqa: E402
+import crosscheck  # noqa: E402
 
 ANALYZE = os.path.join(PY, "analyze.py")
 CROSSCHECK = os.path.join(PY, "crosscheck.py")
@@ -255,6 +256,38 @@ class CrosscheckTest(unittest.TestCase):
         self.assertIn(f"| {mw.statistic:g}, {mw.pvalue:.3g} |", text)
         lo, hi = cd.bootstrap_median_ci([2.0, 2.2, 2.6, 3.0])
         self.assertIn(f"2.4000 [{lo:.4f}, {hi:.4f}]", text)
+
+    def test_mann_whitney_p_is_exact_with_or_without_ties(self):
+        from scipy import stats
+        # Two fully separated samples of 8 and 10: the exact two-sided p is 2 / C(18, 8), with
+        # or without ties inside a sample (for the tied one scipy's default gives the normal
+        # approximation, about ten times larger).
+        low = [1.0 + 0.1 * i for i in range(10)]
+        high = [5.0 + 0.1 * i for i in range(8)]
+        tied = high[:-1] + [high[0]]
+        for y in (high, tied):
+            res = crosscheck.mann_whitney(low, y)
+            self.assertAlmostEqual(res.pvalue, 2.0 / math.comb(18, 8), delta=1e-15)
+            self.assertEqual(res.statistic, 0.0)
+        self.assertGreater(stats.mannwhitneyu(low, tied, alternative="two-sided").pvalue,
+                           5 * 2.0 / math.comb(18, 8))
+        # Small samples with a tie across them, enumerated by hand: x = [1, 2], y = [2, 3].
+        # Mid-ranks 1, 2.5, 2.5, 4, so U of x = (1 + 2.5) - 3 = 0.5. Over the C(4, 2) = 6
+        # splits U is 0.5, 0.5, 2, 2, 3.5, 3.5 (|U - 2| = 1.5 four times, 0 twice):
+        # P(|U - 2| >= 1.5) = 4 / 6.
+        res = crosscheck.mann_whitney([1.0, 2.0], [2.0, 3.0])
+        self.assertEqual(res.statistic, 0.5)
+        self.assertAlmostEqual(res.pvalue, 4.0 / 6.0, delta=1e-15)
+        # One value against two (a configuration with a single realization): U of [1] is 0, and
+        # of the 3 splits 2 are as far from the centre 1: p = 2 / 3.
+        self.assertAlmostEqual(crosscheck.mann_whitney([1.0], [2.0, 3.0]).pvalue, 2.0 / 3.0,
+                               delta=1e-15)
+        # Beyond MW_EXACT_MAX_SPLITS splits: the normal approximation.
+        big_x, big_y = [float(i) for i in range(0, 40, 2)], [float(i) for i in range(1, 41, 2)]
+        self.assertGreater(math.comb(40, 20), crosscheck.MW_EXACT_MAX_SPLITS)
+        self.assertAlmostEqual(crosscheck.mann_whitney(big_x, big_y).pvalue,
+                               stats.mannwhitneyu(big_x, big_y, alternative="two-sided",
+                                                  method="asymptotic").pvalue, delta=1e-15)
 
     def test_arches_are_compared_side_by_side(self):
         from scipy import stats

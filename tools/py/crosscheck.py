@@ -39,6 +39,8 @@ Exit status: 0 done, 2 bad arguments or nothing to compare, the sweep's status i
 from __future__ import annotations
 
 import argparse
+import collections
+import itertools
 import math
 import os
 import subprocess
@@ -148,8 +150,7 @@ def compare(a_runs, b_runs, resamples, seed):
             "gaps": np.concatenate(gaps) if gaps else np.zeros(0),
         }
     a, b = res["a"], res["b"]
-    res["mw"] = (stats.mannwhitneyu(a["qt"], b["qt"], alternative="two-sided")
-                 if a["qt"].size and b["qt"].size else None)
+    res["mw"] = mann_whitney(a["qt"], b["qt"]) if a["qt"].size and b["qt"].size else None
     res["ks"] = (stats.ks_2samp(a["gaps"], b["gaps"])
                  if a["gaps"].size and b["gaps"].size else None)
     reasons = []
@@ -171,6 +172,35 @@ def compare(a_runs, b_runs, resamples, seed):
     res["reasons"] = reasons
     res["mw_min_p"] = smallest_mw_p(a["qt"].size, b["qt"].size)
     return res
+
+
+# Up to this many ways of splitting the pooled values into the two samples, the Mann-Whitney p
+# is exact: every split is enumerated (U with mid-ranks, so ties are handled too); beyond it,
+# scipy's normal approximation. scipy's own choice (method="auto") is exact only when a sample
+# has fewer than 8 values and there are no ties: for 8 values all above 10 others, one pair of
+# them equal, it gives 4.5e-4 where the exact p is 2 / C(18, 8) = 4.6e-5.
+MW_EXACT_MAX_SPLITS = 200_000
+MannWhitney = collections.namedtuple("MannWhitney", "statistic pvalue")
+
+
+def mann_whitney(x, y):
+    """Two-sided Mann-Whitney U test: MannWhitney(U of x, p). Exact (all splits enumerated) when
+    C(n1 + n2, n1) <= MW_EXACT_MAX_SPLITS, otherwise the normal approximation with tie and
+    continuity corrections."""
+    import numpy as np
+    from scipy import stats
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    asymptotic = stats.mannwhitneyu(x, y, alternative="two-sided", method="asymptotic")
+    if math.comb(x.size + y.size, x.size) > MW_EXACT_MAX_SPLITS:
+        return MannWhitney(float(asymptotic.statistic), float(asymptotic.pvalue))
+    ranks = stats.rankdata(np.concatenate([x, y]))
+    splits = np.array(list(itertools.combinations(range(ranks.size), x.size)))
+    u = ranks[splits].sum(axis=1) - x.size * (x.size + 1) / 2.0
+    centre = x.size * y.size / 2.0
+    observed = abs(float(asymptotic.statistic) - centre)
+    # U is a multiple of 1/2 (mid-ranks): the comparison is exact in floating point
+    p = float(np.mean(np.abs(u - centre) >= observed))
+    return MannWhitney(float(asymptotic.statistic), p)
 
 
 def smallest_mw_p(n1: int, n2: int) -> float:
@@ -327,7 +357,9 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
         f"* Median Q_tilde per engine with a percentile-bootstrap 95 % interval: {resamples} "
         f"resamples of the realizations with replacement (numpy default_rng, seed {seed}).",
         "* Mann-Whitney U test (scipy.stats.mannwhitneyu, two-sided) on the per-realization "
-        "Q_tilde of the two engines.",
+        "Q_tilde of the two engines; p exact (every split of the pooled values into the two "
+        f"samples enumerated, ties as mid-ranks) up to {MW_EXACT_MAX_SPLITS} splits, beyond "
+        "that the normal approximation with tie and continuity corrections.",
         "* Two-sample Kolmogorov-Smirnov test (scipy.stats.ks_2samp, two-sided) on the gaps "
         "between consecutive exits of original disks, pooled over realizations. The gaps of "
         "one run are correlated (clogs come in bursts), so this p-value is optimistic.",
