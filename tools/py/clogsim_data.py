@@ -37,7 +37,7 @@ SYSTEM_PYTHON = "/usr/bin/python3"
 REQUIRED_MODULES = ("numpy", "scipy", "matplotlib")
 
 # [deg] an arch whose largest inner branch-vector angle exceeds this is "weak" (the paper's
-# Fig. 3; core/arch_angles.hpp computes the angles and the "weak" flag of arches.jsonl with it).
+# Fig. 3): the threshold of the "weak" flag that core/arch_angles.hpp writes to arches.jsonl.
 WEAK_ANGLE = 180.0
 
 

@@ -13,8 +13,6 @@ import math
 
 import clogsim_data as cd
 
-WEAK_ANGLE = cd.WEAK_ANGLE
-
 
 def arch_stats(runs):
     """{n, disks_per_arch, angles (numpy array of theta_max), weak_share} over the runs' arches."""
@@ -27,7 +25,7 @@ def arch_stats(runs):
         "n": len(arches),
         "disks_per_arch": float(np.mean(sizes)) if sizes else math.nan,
         "angles": angles,
-        "weak_share": float(np.mean(angles > WEAK_ANGLE)) if angles.size else math.nan,
+        "weak_share": float(np.mean(angles > cd.WEAK_ANGLE)) if angles.size else math.nan,
     }
 
 
@@ -63,7 +61,8 @@ def section(runs, engines, configs):
     lines = ["## Arches side by side", "",
              "The removed arches found in the runs' arches.jsonl: how many, disks per arch, the "
              "largest branch-vector angle theta_max of each arch with inner disks (median "
-             f"[quartiles], degrees), the share of weak arches (theta_max > {WEAK_ANGLE:g}°), and "
+             "[quartiles], degrees), the share of weak arches "
+             f"(theta_max > {cd.WEAK_ANGLE:g}°), and "
              "a two-sample Kolmogorov-Smirnov test on theta_max (scipy.stats.ks_2samp, "
              "two-sided). Descriptive: not part of the verdict.", ""]
     if not results:
@@ -95,7 +94,7 @@ def figure(results, engines, figures_dir, colours, styles):
                 ax.step(np.concatenate([[v[0]], v]), np.arange(v.size + 1) / v.size,
                         where="post", color=colours[k], ls=styles[k],
                         label=f"{engine} ({v.size} arches)")
-        ax.axvline(WEAK_ANGLE, color="0.5", lw=0.8, ls=":")
+        ax.axvline(cd.WEAK_ANGLE, color="0.5", lw=0.8, ls=":")
         ax.set_xlabel(r"$\theta$ [deg]")
         ax.set_ylabel(r"$P(\theta_\mathrm{max} \leq \theta)$")
         title = rf"$r = {r:g}$, $\chi = {chi:g}$"

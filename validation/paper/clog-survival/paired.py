@@ -10,25 +10,61 @@ import sys
 
 from scipy import stats
 
-D = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                       "edmd-pure-r1")
-def load(n): return list(csv.DictReader(open(f'{D}/on-edmd-{n}.csv')))
-default=load('default')
-def key(r): return (r['arch'], r['trial'])
-dmap={key(r): r for r in default}
-labels=[('default','defaults'),('lift1e-2','`lift_speed` = 1e-2 (x 10)'),('wake1e-1','`wake_speed` = 1e-1 (x 10)'),('wake1e-3','`wake_speed` = 1e-3 (/ 10)'),
-('instant320','`instant_collisions` = 320 (x 10)'),('instant3','`instant_collisions` = 3 (/ 10)'),('itime1e-11','`instant_time` = 1e-11 (x 10)'),('itime1e-13','`instant_time` = 1e-13 (/ 10)'),
-('support1e-3','`support_angle` = 1e-3 (x 10)'),('support1e-5','`support_angle` = 1e-5 (/ 10)'),('gap1e-5','`contact_gap` = 1e-5 (x 10)'),('gap1e-7','`contact_gap` = 1e-7 (/ 10)'),('group26','`sleep_group` = 26 (/ 10)')]
-print('| EDMD setting | trials (states x kick sequences) | broke | states that broke | the same trials at the defaults: broke | Fisher p | mean wall s per trial (defaults, same trials) | median drift of held arches [mm] |')
-print('|---|---|---|---|---|---|---|---|')
-for n,lab in labels:
-    if not os.path.exists(f'{D}/on-edmd-{n}.csv'): continue
-    rows=load(n)
-    ref=[dmap[key(r)] for r in rows]
-    b=sum(r['outcome']=='broke' for r in rows); rb=sum(r['outcome']=='broke' for r in ref)
-    states=sorted({int(r['arch']) for r in rows if r['outcome']=='broke'})
-    p=stats.fisher_exact([[b,len(rows)-b],[rb,len(ref)-rb]]).pvalue
-    ntr=len({r['trial'] for r in rows}); ns=len({r['arch'] for r in rows})
-    w=st.mean(float(r['wall_seconds']) for r in rows); wr=st.mean(float(r['wall_seconds']) for r in ref)
-    dr=[float(r['drift']) for r in rows if r['outcome']=='held']
-    print(f"| {lab} | {len(rows)} ({ns} x {ntr}) | {b} | {', '.join(map(str,states)) or '-'} | {rb} | {'-' if n=='default' else f'{p:.2g}'} | {w:.1f} ({wr:.1f}) | {1e3*st.median(dr):.3g} |")
+HERE = os.path.dirname(os.path.abspath(__file__))
+D = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "edmd-pure-r1")
+LABELS = [
+    ("default", "defaults"),
+    ("lift1e-2", "`lift_speed` = 1e-2 (x 10)"),
+    ("wake1e-1", "`wake_speed` = 1e-1 (x 10)"),
+    ("wake1e-3", "`wake_speed` = 1e-3 (/ 10)"),
+    ("instant320", "`instant_collisions` = 320 (x 10)"),
+    ("instant3", "`instant_collisions` = 3 (/ 10)"),
+    ("itime1e-11", "`instant_time` = 1e-11 (x 10)"),
+    ("itime1e-13", "`instant_time` = 1e-13 (/ 10)"),
+    ("support1e-3", "`support_angle` = 1e-3 (x 10)"),
+    ("support1e-5", "`support_angle` = 1e-5 (/ 10)"),
+    ("gap1e-5", "`contact_gap` = 1e-5 (x 10)"),
+    ("gap1e-7", "`contact_gap` = 1e-7 (/ 10)"),
+    ("group26", "`sleep_group` = 26 (/ 10)"),
+]
+
+
+def load(name):
+    return list(csv.DictReader(open(os.path.join(D, f"on-edmd-{name}.csv"))))
+
+
+def key(row):
+    return (row["arch"], row["trial"])
+
+
+def broke(rows):
+    return sum(r["outcome"] == "broke" for r in rows)
+
+
+def main():
+    defaults = {key(r): r for r in load("default")}
+    print("| EDMD setting | trials (states x kick sequences) | broke | states that broke | "
+          "the same trials at the defaults: broke | Fisher p | mean wall s per trial "
+          "(defaults, same trials) | median drift of held arches [mm] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, label in LABELS:
+        if not os.path.exists(os.path.join(D, f"on-edmd-{name}.csv")):
+            continue
+        rows = load(name)
+        ref = [defaults[key(r)] for r in rows]
+        b, rb = broke(rows), broke(ref)
+        states = sorted({int(r["arch"]) for r in rows if r["outcome"] == "broke"})
+        p = stats.fisher_exact([[b, len(rows) - b], [rb, len(ref) - rb]]).pvalue
+        n_trials = len({r["trial"] for r in rows})
+        n_states = len({r["arch"] for r in rows})
+        wall = st.mean(float(r["wall_seconds"]) for r in rows)
+        wall_ref = st.mean(float(r["wall_seconds"]) for r in ref)
+        drift = st.median(float(r["drift"]) for r in rows if r["outcome"] == "held")
+        print(f"| {label} | {len(rows)} ({n_states} x {n_trials}) | {b} | "
+              f"{', '.join(map(str, states)) or '-'} | {rb} | "
+              f"{'-' if name == 'default' else f'{p:.2g}'} | {wall:.1f} ({wall_ref:.1f}) | "
+              f"{1e3 * drift:.3g} |")
+
+
+if __name__ == "__main__":
+    main()
