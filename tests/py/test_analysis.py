@@ -148,6 +148,26 @@ class AnalyzeTest(unittest.TestCase):
                 self.assertGreater(os.path.getsize(path), 1000, path)
                 self.assertIn(f"figures/box2d_{name}.{ext}", report)
 
+    def test_the_same_sweep_gives_the_same_figure_files(self):
+        # No date and no random ids in the SVGs: re-running analyze on unchanged data must not
+        # change a committed figure (it did, every time, before the fixed hash salt).
+        def figures():
+            d = os.path.join(self.dir, "figures")
+            out = {}
+            for name in sorted(os.listdir(d)):
+                with open(os.path.join(d, name), "rb") as f:
+                    out[name] = f.read()
+            return out
+        self.assertEqual(run_tool(ANALYZE, self.dir).returncode, 0)
+        first = figures()
+        self.assertEqual(run_tool(ANALYZE, self.dir).returncode, 0)
+        second = figures()
+        self.assertEqual(sorted(first), sorted(second))
+        self.assertTrue(any(n.endswith(".svg") for n in first), sorted(first))
+        for name in first:
+            self.assertEqual(first[name], second[name], name)
+        self.assertNotIn(b"<dc:date>", first["box2d_flow.svg"])
+
     def test_integrity_of_the_runs_is_tabulated(self):
         runs = sorted(d for d in os.listdir(os.path.join(self.dir, "runs"))
                       if d.startswith("box2d_r0.4_chi0.4_"))

@@ -360,6 +360,13 @@ def parse_float_list(text: str, name: str) -> list[float]:
     return out
 
 
+# So that the same data give the same figure files, byte for byte (a re-rendered figure is then
+# not a spurious change): a fixed salt for the SVG's element ids (random by default), and savefig
+# metadata without the date matplotlib otherwise writes into an SVG (a PNG has none).
+REPRODUCIBLE_RC = {"svg.hashsalt": "clogsim"}
+NO_DATE = {"svg": {"Date": None}, "png": None}
+
+
 def setup_matplotlib():
     """matplotlib with the Agg backend and fonts readable at a paper's column width."""
     import matplotlib
@@ -376,6 +383,7 @@ def setup_matplotlib():
         "savefig.dpi": 200,
         "savefig.bbox": "tight",
         "svg.fonttype": "none",
+        **REPRODUCIBLE_RC,
         "axes.spines.top": True,
         "lines.linewidth": 1.4,
     })
@@ -395,12 +403,13 @@ def panel_grid(n: int):
 
 
 def save_figure(fig, figures_dir: str, name: str) -> list[str]:
-    """Saves fig as name.png and name.svg in figures_dir; returns the two paths."""
+    """Saves fig as name.png and name.svg in figures_dir; returns the two paths. Both files
+    depend only on the figure (no date in the SVG, ids from setup_matplotlib's fixed salt)."""
     os.makedirs(figures_dir, exist_ok=True)
     paths = []
     for ext in ("png", "svg"):
         p = os.path.join(figures_dir, f"{name}.{ext}")
-        fig.savefig(p)
+        fig.savefig(p, metadata=NO_DATE[ext])
         paths.append(p)
     import matplotlib.pyplot as plt
     plt.close(fig)

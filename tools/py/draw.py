@@ -46,16 +46,18 @@ def _ensure_modules():
             and not os.environ.get("CLOGSIM_PY_REEXEC")):
         os.environ["CLOGSIM_PY_REEXEC"] = "1"
         os.execv(_SYSTEM_PYTHON, [_SYSTEM_PYTHON, os.path.abspath(script)] + sys.argv[1:])
-    sys.stderr.write("clogsim: drawing needs " + ", ".join(missing) +
-                     " (Debian: python3-numpy python3-matplotlib; run bash tools/install-deps.sh)\n")
+    sys.stderr.write("clogsim: drawing needs " + ", ".join(missing) + " (Debian: python3-numpy"
+                     " python3-matplotlib; run bash tools/install-deps.sh)\n")
     sys.exit(2)
 
 
 _ensure_modules()
 
+import clogsim_data as cd  # noqa: E402
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
+matplotlib.rcParams.update(cd.REPRODUCIBLE_RC)
 import matplotlib.patheffects as patheffects  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402

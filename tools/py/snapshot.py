@@ -27,6 +27,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import draw  # noqa: E402  (re-runs this script under the system python3 if matplotlib is missing)
+import clogsim_data as cd  # noqa: E402
 from trajectory import TRAJECTORY_FILE, TrajectoryError, load_run, read_trajectory  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -183,7 +184,7 @@ def snapshot(args) -> str:
     ext = os.path.splitext(out)[1].lower()
     if ext not in (".png", ".svg"):
         raise UserError(f"--out {out}: the file name must end in .png or .svg")
-    fig.savefig(out, dpi=150 if ext == ".png" else 100)
+    fig.savefig(out, dpi=150 if ext == ".png" else 100, metadata=cd.NO_DATE[ext[1:]])
     for n in notes:
         sys.stderr.write(f"clogsim snapshot: note: {n}\n")
     return out
