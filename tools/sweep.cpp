@@ -626,6 +626,9 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
       const int status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
       if (status != 0) ++bad;
       progress.finished(plan.items()[it->second], status);
+      // results.csv grows as realizations finish, so that it is current while a long sweep runs
+      // and after a kill (shards leave it to --merge: several processes share the folder)
+      if (status == 0 && shard_n == 0) write_results(plan, dir, false);
       it = running.erase(it);
       reaped = true;
     }

@@ -93,6 +93,7 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
     auto record = [&](std::size_t index, int st) {
       if (st != 0) ++bad;
       progress.finished(plan->items()[index], st);
+      if (st == 0) write_results(*plan, dir, false);  // current while the job runs (as sweep_local)
     };
     for (;;) {
       if (own_busy && own_status >= 0) {

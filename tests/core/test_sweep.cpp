@@ -134,7 +134,9 @@ TEST(Sweep, KilledMidwayAndResumedGivesTheSameResults) {
     const auto j = nlohmann::json::parse(slurp(first), nullptr, false);
     return j.is_object() && j.value("complete", false);
   };
-  while (!complete() && std::chrono::steady_clock::now() < give_up)
+  // The sweep rewrites results.csv as soon as it has reaped a finished realization.
+  const fs::path partial = dir / "killed" / "results.csv";
+  while (!(complete() && fs::exists(partial)) && std::chrono::steady_clock::now() < give_up)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the second realization
   const bool first_done = complete();
@@ -142,7 +144,16 @@ TEST(Sweep, KilledMidwayAndResumedGivesTheSameResults) {
   EXPECT_EQ(wait_for(pid), 128 + SIGKILL);
   ASSERT_TRUE(first_done) << slurp(log);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // its child dies with it
-  EXPECT_FALSE(fs::exists(dir / "killed" / "results.csv"));
+  // After the kill, results.csv holds the finished realization: the header and the first row
+  // of the uninterrupted sweep's file.
+  ASSERT_TRUE(fs::exists(partial)) << "no results.csv after a realization finished";
+  {
+    std::istringstream whole(deterministic_part(dir / "whole" / "results.csv"));
+    std::string header, row0;
+    std::getline(whole, header);
+    std::getline(whole, row0);
+    EXPECT_EQ(deterministic_part(partial), header + "\n" + row0 + "\n");
+  }
 
   std::ofstream(log, std::ios::trunc).close();
   ASSERT_EQ(run({"sweep", ini, "--out", dir / "killed", "--jobs", "2"}, log), 0) << slurp(log);
