@@ -309,6 +309,27 @@ class CrosscheckTest(unittest.TestCase):
                                stats.mannwhitneyu(big_x, big_y, alternative="two-sided",
                                                   method="asymptotic").pvalue, delta=1e-15)
 
+    def test_signed_rank_p_is_exact_with_ties_and_zeros(self):
+        from scipy import stats
+        # Without ties it is scipy's exact signed-rank test.
+        for n, shift in ((3, 0.0), (6, 0.3), (8, 0.0), (8, 1.0), (12, 0.2)):
+            x = [math.sin(7.0 * i) for i in range(n)]
+            y = [math.cos(5.0 * i) + shift for i in range(n)]
+            res = crosscheck.signed_rank(x, y)
+            ref = stats.wilcoxon(y, x, method="exact")
+            self.assertAlmostEqual(res.pvalue, ref.pvalue, delta=1e-12, msg=n)
+        # Eight positive differences: the smallest two-sided p, 2 / 2^8.
+        self.assertEqual(crosscheck.signed_rank([0.0] * 8, [1.0 + i for i in range(8)]).pvalue,
+                         2.0 / 256)
+        # Ties and a zero, by hand: differences 1, 1, -1, 2 (and 0, dropped) have mid-ranks
+        # 2, 2, 2, 4, T = 8 about a centre of 5; of the 16 sign patterns, those with a rank sum
+        # <= 2 or >= 8 are 0, 2 (3 ways), 8 (3 ways) and 10: p = 8 / 16.
+        res = crosscheck.signed_rank([0.0] * 5, [1.0, 1.0, -1.0, 2.0, 0.0])
+        self.assertEqual((res.statistic, res.pvalue), (8.0, 0.5))
+        self.assertTrue(math.isnan(crosscheck.signed_rank([1.0, 2.0], [1.0, 2.0]).pvalue))
+        with self.assertRaises(ValueError):
+            crosscheck.signed_rank([0.0] * 21, [1.0] * 21)
+
     def test_arches_are_compared_side_by_side(self):
         from scipy import stats
 

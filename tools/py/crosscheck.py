@@ -203,6 +203,32 @@ def mann_whitney(x, y):
     return MannWhitney(float(asymptotic.statistic), p)
 
 
+SignedRank = collections.namedtuple("SignedRank", "statistic pvalue")
+
+
+def signed_rank(x, y):
+    """Two-sided Wilcoxon signed-rank test of the paired differences y - x: (T, p), T the sum of
+    the mid-ranks of |difference| over the positive differences, zero differences dropped
+    (Wilcoxon's convention), p exact: every sign pattern of the nonzero differences is
+    enumerated, so ties are handled too (up to 20 pairs; more are refused). p is nan when every
+    difference is zero."""
+    import numpy as np
+    from scipy import stats
+    d = np.asarray(y, dtype=float) - np.asarray(x, dtype=float)
+    d = d[d != 0.0]
+    if d.size > 20:
+        raise ValueError(f"signed_rank: {d.size} nonzero differences, at most 20 are enumerated")
+    if d.size == 0:
+        return SignedRank(0.0, math.nan)
+    ranks = stats.rankdata(np.abs(d))
+    t = float(ranks[d > 0].sum())
+    centre = ranks.sum() / 2.0
+    signs = (np.arange(2 ** d.size)[:, None] >> np.arange(d.size)) & 1
+    # ranks are multiples of 1/2: these sums and the comparison are exact in floating point
+    p = float(np.mean(np.abs(signs @ ranks - centre) >= abs(t - centre)))
+    return SignedRank(t, p)
+
+
 def smallest_mw_p(n1: int, n2: int) -> float:
     """The smallest two-sided p-value of the exact Mann-Whitney test with n1 and n2 values and
     no ties: 2 / C(n1 + n2, n1)."""

@@ -3,40 +3,21 @@
 pure-tc1e-6 and pure-tc1e-8 beside this script) against the same realizations (same seeds,
 deposits and kicks) of the reference sweep (default: pure), from their results.csv. Prints one
 Markdown row per sweep: realizations paired, the medians of Q_tilde on those pairs, the median of
-the paired differences, and two tests on them, both exact for these sample sizes:
-Wilcoxon's signed-rank test on the paired differences (mid-ranks of |difference|, zero
-differences dropped, every one of the 2^n sign patterns enumerated) and Mann-Whitney's U test on
-the two sets, ignoring the pairing (tools/py/crosscheck.py's, exact with ties). Only finished
-realizations (rows of results.csv) count.
+the paired differences, and two tests on them, both exact (tools/py/crosscheck.py, with ties):
+Wilcoxon's signed-rank test on the paired differences (signed_rank) and Mann-Whitney's U test on
+the two sets, ignoring the pairing (mann_whitney). Only finished realizations (rows of
+results.csv, which `clogsim sweep` rewrites as each finishes) count.
 usage: /usr/bin/python3 paired.py [--reference DIR] [DIR ...]"""
 import argparse
 import csv
-import itertools
 import os
 import statistics as st
 import sys
 
-from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "..", "tools", "py"))
 import crosscheck  # noqa: E402
-
-
-def signed_rank_p(diff):
-    """Two-sided exact p of Wilcoxon's signed-rank statistic (sum of the ranks of the positive
-    differences), by enumerating the signs; nan with no nonzero difference."""
-    d = [x for x in diff if x != 0.0]
-    if not d:
-        return float("nan")
-    ranks = stats.rankdata([abs(x) for x in d])
-    centre = ranks.sum() / 2.0
-    observed = abs(sum(r for r, x in zip(ranks, d) if x > 0) - centre)
-    hits = 0
-    for signs in itertools.product((0, 1), repeat=len(d)):
-        # ranks are multiples of 1/2: these sums and the comparison are exact in floating point
-        hits += abs(sum(r for r, s in zip(ranks, signs) if s) - centre) >= observed
-    return hits / 2 ** len(d)
 
 
 def q_tilde(folder):
@@ -55,7 +36,7 @@ def row(name, ref, other):
     a = [ref[i] for i in common]
     b = [other[i] for i in common]
     diff = [y - x for x, y in zip(a, b)]
-    wil = signed_rank_p(diff)
+    wil = crosscheck.signed_rank(a, b).pvalue
     mw = crosscheck.mann_whitney(b, a).pvalue
     pairs = ", ".join(f"{x:.2f}/{y:.2f}" for x, y in zip(a, b))
     return (f"| {name} | {len(common)} ({', '.join(map(str, common))}) | {st.median(a):.3f} | "
