@@ -1,46 +1,75 @@
 #!/usr/bin/env python3
 """The collapse-parameter test of issue 3 on full realizations: each sweep folder given (default:
 pure-tc1e-6 and pure-tc1e-8 beside this script) against the same realizations (same seeds,
-deposits and kicks) of the reference sweep (default: pure), from their results.csv. Prints one
-Markdown row per sweep: realizations paired, the medians of Q_tilde on those pairs, the median of
-the paired differences, and two tests on them, both exact (tools/py/crosscheck.py, with ties):
-Wilcoxon's signed-rank test on the paired differences (signed_rank) and Mann-Whitney's U test on
-the two sets, ignoring the pairing (mann_whitney). Only finished realizations (rows of
-results.csv, which `clogsim sweep` rewrites as each finishes) count.
+deposits and kicks) of the reference sweep (default: pure). Prints two Markdown tables, one row
+per sweep, on the realizations finished in both (rows of results.csv, which `clogsim sweep`
+rewrites as each finishes):
+1. Q_tilde: the medians on the pairs, the median of the paired differences, Wilcoxon's
+   signed-rank test on them and Mann-Whitney's U test on the two sets, ignoring the pairing
+   (tools/py/crosscheck.py's signed_rank and mann_whitney, exact with ties), and the pairs;
+2. the rest: arches removed per run (mean and standard deviation, signed-rank p), the gaps
+   between consecutive exits of original disks pooled over the pairs (how many, P(gap >= 1 s),
+   two-sample Kolmogorov-Smirnov p, scipy.stats.ks_2samp), and the events of the sweep over the
+   reference's, pair by pair (median and range): what the setting costs.
 usage: /usr/bin/python3 paired.py [--reference DIR] [DIR ...]"""
 import argparse
-import csv
 import os
 import statistics as st
 import sys
 
-
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "..", "tools", "py"))
+import clogsim_data as cd  # noqa: E402
 import crosscheck  # noqa: E402
 
 
-def q_tilde(folder):
-    """{realization: Q_tilde} of the finished realizations of a sweep folder."""
-    path = os.path.join(folder, "results.csv")
-    if not os.path.isfile(path):
-        sys.exit(f"paired.py: {path}: no such file (not a sweep folder, or nothing finished)")
-    with open(path) as f:
-        return {int(row["realization"]): float(row["Q_tilde"]) for row in csv.DictReader(f)}
+def finished(folder):
+    """{realization: Run} of the finished realizations of a sweep folder ({} if none yet)."""
+    try:
+        return {run.realization: run for run in cd.load_sweep(folder)}
+    except cd.NoFinishedRuns:
+        return {}
+    except cd.DataError as e:
+        sys.exit(f"paired.py: {e}")
 
 
-def row(name, ref, other):
+def pairs(ref, other):
     common = sorted(set(ref) & set(other))
+    return common, [ref[i] for i in common], [other[i] for i in common]
+
+
+def q_row(name, ref, other):
+    common, a, b = pairs(ref, other)
     if not common:
-        return f"| {name} | 0 | - | - | - | - | - |"
-    a = [ref[i] for i in common]
-    b = [other[i] for i in common]
-    diff = [y - x for x, y in zip(a, b)]
-    wil = crosscheck.signed_rank(a, b).pvalue
-    mw = crosscheck.mann_whitney(b, a).pvalue
-    pairs = ", ".join(f"{x:.2f}/{y:.2f}" for x, y in zip(a, b))
-    return (f"| {name} | {len(common)} ({', '.join(map(str, common))}) | {st.median(a):.3f} | "
-            f"{st.median(b):.3f} | {st.median(diff):+.3f} | {wil:.3g} | {mw:.3g} | {pairs} |")
+        return f"| {name} | 0 | - | - | - | - | - | - |"
+    qa, qb = [r.Q_tilde for r in a], [r.Q_tilde for r in b]
+    diff = [y - x for x, y in zip(qa, qb)]
+    wil = crosscheck.signed_rank(qa, qb).pvalue
+    mw = crosscheck.mann_whitney(qb, qa).pvalue
+    listed = ", ".join(f"{x:.2f}/{y:.2f}" for x, y in zip(qa, qb))
+    return (f"| {name} | {len(common)} ({', '.join(map(str, common))}) | {st.median(qa):.3f} | "
+            f"{st.median(qb):.3f} | {st.median(diff):+.3f} | {wil:.3g} | {mw:.3g} | {listed} |")
+
+
+def mean_sd(values):
+    return f"{st.mean(values):.2f} ± {st.stdev(values):.2f}" if len(values) > 1 else "-"
+
+
+def rest_row(name, ref, other):
+    import numpy as np
+    from scipy import stats
+    common, a, b = pairs(ref, other)
+    if not common:
+        return f"| {name} | 0 | - | - | - | - | - | - |"
+    na, nb = [r.arches_removed for r in a], [r.arches_removed for r in b]
+    ga = np.concatenate([r.gaps() for r in a])
+    gb = np.concatenate([r.gaps() for r in b])
+    ks = stats.ks_2samp(ga, gb).pvalue if ga.size and gb.size else float("nan")
+    ratios = [y.events / x.events for x, y in zip(a, b) if x.events and y.events]
+    cost = (f"{st.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f})" if ratios else "-")
+    return (f"| {name} | {len(common)} | {mean_sd(na)} / {mean_sd(nb)} | "
+            f"{crosscheck.signed_rank(na, nb).pvalue:.3g} | {ga.size} / {gb.size} | "
+            f"{np.mean(ga >= 1.0):.4f} / {np.mean(gb >= 1.0):.4f} | {ks:.3g} | {cost} |")
 
 
 def main():
@@ -49,14 +78,22 @@ def main():
     ap.add_argument("sweeps", nargs="*",
                     default=[os.path.join(HERE, d) for d in ("pure-tc1e-6", "pure-tc1e-8")])
     args = ap.parse_args()
-    ref = q_tilde(args.reference)
+    ref = finished(args.reference)
     ref_name = os.path.basename(os.path.normpath(args.reference))
+    sweeps = [(os.path.basename(os.path.normpath(f)), finished(f)) for f in args.sweeps]
     print(f"| sweep | realizations paired | median Q_tilde {ref_name} [1/s] | median Q_tilde "
-          f"sweep [1/s] | median difference | Wilcoxon p | Mann-Whitney p | "
+          f"sweep [1/s] | median difference | signed-rank p | Mann-Whitney p | "
           f"pairs {ref_name}/sweep |")
     print("|---|---|---|---|---|---|---|---|")
-    for folder in args.sweeps:
-        print(row(os.path.basename(os.path.normpath(folder)), ref, q_tilde(folder)))
+    for name, runs in sweeps:
+        print(q_row(name, ref, runs))
+    print()
+    print(f"| sweep | pairs | arches removed {ref_name} / sweep | signed-rank p | gaps "
+          f"{ref_name} / sweep | P(gap >= 1 s) {ref_name} / sweep | KS p (gaps) | "
+          f"events sweep / {ref_name} |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, runs in sweeps:
+        print(rest_row(name, ref, runs))
 
 
 if __name__ == "__main__":
