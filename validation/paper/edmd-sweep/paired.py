@@ -81,20 +81,19 @@ def main():
     ref = finished(args.reference)
     ref_name = os.path.basename(os.path.normpath(args.reference))
     sweeps = [(os.path.basename(os.path.normpath(f)), finished(f)) for f in args.sweeps]
-    print(f"| sweep | realizations paired | median Q_tilde {ref_name} [1/s] | median Q_tilde "
-          f"sweep [1/s] | median difference | signed-rank p | Mann-Whitney p | "
-          f"pairs {ref_name}/sweep |")
-    print("|---|---|---|---|---|---|---|---|")
-    for name, runs in sweeps:
-        print(q_row(name, ref, runs))
-    print()
-    print(f"| sweep | pairs | arches removed {ref_name} / sweep | signed-rank p | gaps "
-          f"{ref_name} / sweep | P(gap >= 1 s) {ref_name} / sweep | KS p (gaps) | "
-          f"events sweep / {ref_name} |")
-    print("|---|---|---|---|---|---|---|---|")
-    for name, runs in sweeps:
-        print(rest_row(name, ref, runs))
-
+    q_header = (f"sweep | realizations paired | median Q_tilde {ref_name} [1/s] | median "
+                f"Q_tilde sweep [1/s] | median difference | signed-rank p | Mann-Whitney p | "
+                f"pairs {ref_name}/sweep")
+    rest_header = (f"sweep | pairs | arches removed {ref_name} / sweep | signed-rank p | gaps "
+                   f"{ref_name} / sweep | P(gap >= 1 s) {ref_name} / sweep | KS p (gaps) | "
+                   f"events sweep / {ref_name}")
+    for k, (header, row) in enumerate(((q_header, q_row), (rest_header, rest_row))):
+        if k:
+            print()
+        print(f"| {header} |")
+        print("|" + "---|" * (header.count("|") + 1))
+        for name, runs in sweeps:
+            print(row(name, ref, runs))
 
 if __name__ == "__main__":
     main()
