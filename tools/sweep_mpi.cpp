@@ -93,7 +93,8 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
     auto record = [&](std::size_t index, int st) {
       if (st != 0) ++bad;
       progress.finished(plan->items()[index], st);
-      if (st == 0) write_results(*plan, dir, false);  // current while the job runs (as sweep_local)
+      // current while the job runs, as in sweep_local (shards leave it to --merge)
+      if (st == 0 && shard_n == 0) write_results(*plan, dir, false);
     };
     for (;;) {
       if (own_busy && own_status >= 0) {
