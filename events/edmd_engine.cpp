@@ -90,6 +90,11 @@
 //
 // Validate mode (edmd.validate) scans for overlaps after every event; see check_overlaps.
 // Periodic boxes wrap disks at cell crossings and use the minimum image; walls are not imaged.
+//
+// Files: this one holds prediction, the event loop, collisions, the lift and the guards;
+// edmd_setup.cpp the construction and the cell grid; edmd_sleep.cpp sleeping and waking;
+// edmd_interface.cpp what the experiment calls between advances; edmd_checkpoint.cpp the saved
+// state; edmd_engine_internal.hpp the neighbour loop they share.
 #include "events/edmd_engine.hpp"
 
 #include <algorithm>
@@ -99,37 +104,19 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/scene_io.hpp"
 #include "events/collision_rule.hpp"
+#include "events/edmd_engine_internal.hpp"
 #include "geometry/contact_time.hpp"
 
 namespace clogsim {
 
+using edmd_detail::fmt;
+using edmd_detail::prefetch;
+
 namespace {
 
-constexpr double kHuge = 1e300;             // stands for infinity in cell bounds
 constexpr double kRecheckGap = 1e-8;        // accepted gap at execution / smaller radius
 constexpr double kOverlapTolerance = 1e-9;  // validate mode / smaller radius
-
-bool finite(const Vec2& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y());
-}
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-// A hint to start loading p's cache line (no effect on results).
-inline void prefetch(const void* p) {
-#if defined(__GNUC__)
-  __builtin_prefetch(p);
-#else
-  (void)p;
-#endif
-}
 
 // A contact-time kernel broke its contract (geometry/contact_time.hpp: never negative, never NaN).
 // Out of line, so that the checks in predict() stay small.
@@ -139,167 +126,10 @@ inline void prefetch(const void* p) {
                          std::to_string(other) + " at t = " + fmt(now) + ".");
 }
 
-// Does segment s come within the axis-aligned box [lo, hi] (bounds may be +-kHuge)? Liang-Barsky
-// clipping of the segment against the box.
-bool segment_meets_box(const Segment& s, const Vec2& lo, const Vec2& hi) {
-  double t0 = 0.0, t1 = 1.0;
-  const Vec2 d = s.b - s.a;
-  for (int k = 0; k < 2; ++k) {
-    if (d[k] == 0.0) {
-      if (s.a[k] < lo[k] || s.a[k] > hi[k]) return false;
-      continue;
-    }
-    double ta = (lo[k] - s.a[k]) / d[k], tb = (hi[k] - s.a[k]) / d[k];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------------------------------------
-// Construction
-
-EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
-    : settings_(settings), gravity_(scene.gravity), material_(scene.material) {
-  settings_.validate_settings();
-  cos_support_angle_ = std::cos(settings_.support_angle);
-  // The scene's own checks (core/scene_io.hpp) are the engine's: finite gravity, the material's
-  // ranges, the box, radii, masses, finite states, no overlaps beyond 1e-9 of the smaller radius.
-  try {
-    validate_scene(scene, "EdmdEngine");
-  } catch (const SettingsError& e) {
-    throw std::invalid_argument(e.what());
-  }
-  const int n = static_cast<int>(scene.disks.size());
-  if (scene.periodic) {
-    periodic_ = true;
-    box_ = *scene.periodic;
-    quarter_box_ = 0.25 * box_;
-  }
-  if (scene.exit_line) {
-    has_exit_ = true;
-    exit_y_ = *scene.exit_line;
-  }
-
-  walls_ = scene.walls;
-  wall_live_.assign(walls_.size(), true);
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    std::array<int, 2> ends{};
-    const Vec2 pts[2] = {walls_[w].segment.a, walls_[w].segment.b};
-    for (int e = 0; e < 2; ++e) {
-      int found = -1;
-      for (std::size_t c = 0; c < corners_.size(); ++c)
-        if (corners_[c].p == pts[e]) found = static_cast<int>(c);
-      if (found < 0) {
-        corners_.push_back({pts[e], 0});
-        found = static_cast<int>(corners_.size()) - 1;
-      }
-      if (e == 1 && found == ends[0]) {  // zero-length wall: one corner, counted once
-        ends[1] = -1;
-        continue;
-      }
-      ends[e] = found;
-      ++corners_[found].live_walls;
-    }
-    wall_corners_.push_back(ends);
-  }
-
-  disks_.resize(n);
-  mark_.assign(n, 0);
-  for (int i = 0; i < n; ++i) {
-    const DiskProperties& p = scene.disks[i];
-    const DiskState& s = scene.initial[i];
-    Disk& d = disks_[i];
-    d.pos = s.position;
-    d.vel = s.velocity;
-    d.angle = s.angle;
-    d.omega = s.omega;
-    d.radius = p.radius;
-    d.mass = p.mass;
-    d.inv_mass = 1.0 / p.mass;
-    d.inv_inertia = 1.0 / p.inertia;
-    max_radius_ = std::max(max_radius_, p.radius);
-  }
-  if (n == 0) max_radius_ = 1.0;
-
-  build_grid();
-
-  queue_ = EventQueue(n);
-  for (int i = 0; i < n; ++i) predict(i);
-}
-
-void EdmdEngine::build_grid() {
-  const double side = settings_.cell_factor * 2.0 * max_radius_ * (1.0 + 1e-6);
-  if (periodic_) {
-    grid_origin_ = Vec2::Zero();
-    nx_ = static_cast<int>(std::floor(box_.x() / side));
-    ny_ = static_cast<int>(std::floor(box_.y() / side));
-    if (nx_ < 3 || ny_ < 3)
-      throw std::invalid_argument("EdmdEngine: the periodic box " + fmt(box_.x()) + " x " +
-                                  fmt(box_.y()) +
-                                  " is too small: each side must hold at least 3 cells of " +
-                                  fmt(side) + " m (cell_factor times the largest diameter).");
-    cell_size_ = Vec2(box_.x() / nx_, box_.y() / ny_);
-  } else {
-    Vec2 lo = Vec2::Constant(kHuge), hi = Vec2::Constant(-kHuge);
-    auto grow = [&](const Vec2& p) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    };
-    for (const Wall& w : walls_) {
-      grow(w.segment.a);
-      grow(w.segment.b);
-    }
-    for (const Disk& d : disks_) grow(d.pos);
-    if (walls_.empty() && disks_.empty()) {
-      lo = Vec2::Zero();
-      hi = Vec2::Ones();
-    }
-    lo.array() -= side;
-    hi.array() += side;
-    const long long max_cells = 1 << 22;
-    double s = side;
-    for (;;) {
-      nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / s)));
-      ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / s)));
-      if (static_cast<long long>(nx_) * ny_ <= max_cells) break;
-      s *= 2.0;
-    }
-    grid_origin_ = lo;
-    cell_size_ = Vec2(s, s);
-  }
-  cells_.assign(static_cast<std::size_t>(nx_) * ny_, Cell{});
-  heads_.assign(cells_.size(), -1);
-  // Walls and corners that a disk centred in each cell can touch: within max_radius of the cell
-  // (boundary cells of a non-periodic grid extend to infinity outward).
-  const double reach = max_radius_ * (1.0 + 1e-6) + 1e-12;
-  for (int iy = 0; iy < ny_; ++iy)
-    for (int ix = 0; ix < nx_; ++ix) {
-      Vec2 lo(grid_origin_.x() + ix * cell_size_.x(), grid_origin_.y() + iy * cell_size_.y());
-      Vec2 hi = lo + cell_size_;
-      if (!periodic_) {
-        if (ix == 0) lo.x() = -kHuge;
-        if (iy == 0) lo.y() = -kHuge;
-        if (ix == nx_ - 1) hi.x() = kHuge;
-        if (iy == ny_ - 1) hi.y() = kHuge;
-      }
-      lo.array() -= reach;
-      hi.array() += reach;
-      Cell& c = cells_[cell_index(ix, iy)];
-      for (std::size_t w = 0; w < walls_.size(); ++w)
-        if (segment_meets_box(walls_[w].segment, lo, hi)) c.walls.push_back(static_cast<int>(w));
-      for (std::size_t k = 0; k < corners_.size(); ++k) {
-        const Vec2& p = corners_[k].p;
-        if (p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y())
-          c.corners.push_back(static_cast<int>(k));
-      }
-    }
-  for (std::size_t i = 0; i < disks_.size(); ++i) link(static_cast<int>(i), cell_of(disks_[i].pos));
-}
+// The cell lists (construction and the grid: edmd_setup.cpp)
 
 int EdmdEngine::cell_of(const Vec2& p) const {
   int ix = static_cast<int>(std::floor((p.x() - grid_origin_.x()) / cell_size_.x()));
@@ -328,38 +158,6 @@ void EdmdEngine::unlink(int i) {
   if (d.next >= 0) disks_[d.next].prev = d.prev;
   d.prev = d.next = -1;
   d.cell = -1;
-}
-
-// The disks of the 3x3 cells around c, row by row and each cell's list in order (the order
-// decides ties between equal event times, so it is part of the results). This is the engine's
-// hot loop, and memory-bound: the first disk of every non-empty cell is prefetched before any is
-// visited, so that their cache misses overlap instead of following one another (at the gas's
-// density most cells hold 0 or 1 disk). Periodic indices wrap by one comparison, not a division.
-template <class F>
-void EdmdEngine::for_neighbour_disks(int c, F&& f) const {
-  const int cx = c % nx_, cy = c / nx_;
-  std::array<int, 9> first{};
-  int n = 0;
-  for (int dy = -1; dy <= 1; ++dy) {
-    int iy = cy + dy;
-    if (iy < 0 || iy >= ny_) {
-      if (!periodic_) continue;
-      iy += iy < 0 ? ny_ : -ny_;
-    }
-    for (int dx = -1; dx <= 1; ++dx) {
-      int ix = cx + dx;
-      if (ix < 0 || ix >= nx_) {
-        if (!periodic_) continue;
-        ix += ix < 0 ? nx_ : -nx_;
-      }
-      const int head = heads_[cell_index(ix, iy)];
-      if (head < 0) continue;
-      prefetch(&disks_[head]);
-      first[n++] = head;
-    }
-  }
-  for (int k = 0; k < n; ++k)
-    for (int j = first[k]; j >= 0; j = disks_[j].next) f(j);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -800,23 +598,6 @@ void EdmdEngine::collide_wall(int i, EventKind kind, int index) {
   predict(i);
 }
 
-// A disk still jammed against immovable bodies after the plastic stop and the pocket lift is
-// locked in its cage at this instant: it falls asleep without the support test.
-void EdmdEngine::force_sleep(int i) {
-  Disk& d = disks_[i];
-  if (d.asleep || settings_.sleep_speed <= 0.0) return;
-  ++forced_sleeps_;
-  d.asleep = true;
-  d.vel = Vec2::Zero();
-  d.omega = 0.0;
-  ++d.count;
-  ++sleeps_;
-  queue_.clear(i);
-  for_neighbour_disks(d.cell, [&](int j) {
-    if (j != i && !disks_[j].asleep) predict(j);
-  });
-}
-
 // Counts the collisions of d within edmd.instant_time of each other; true beyond
 // edmd.instant_collisions.
 bool EdmdEngine::jammed(Disk& d) {
@@ -887,191 +668,6 @@ void EdmdEngine::finish_immovable_contact(int i, const Vec2& n) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Sleeping
-
-bool EdmdEngine::slow(const Disk& d) const {
-  const double s = settings_.sleep_speed;
-  return velocity_at(d, time_).norm() < s && std::abs(d.omega) * d.radius < s;
-}
-
-// Group sleeping. Right after a collision of a slow disk i: collect the slow awake disks touching
-// i, and those touching them, up to edmd.sleep_group disks (breadth first from i). Then remove,
-// until nothing changes, every member that is not statically supported by walls, corners,
-// sleepers and the remaining members. If i survives, the whole remaining group falls asleep at
-// once: each member rests on things that no longer move, so nothing is left floating when an
-// awake slow support would otherwise have left.
-void EdmdEngine::try_sleep(int i) {
-  Disk& d0 = disks_[i];
-  if (d0.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
-  // The lift of this very collision does not count against sleeping (it only exists to keep an
-  // unsupported resting disk from colliding at t = 0 forever).
-  const Vec2 own = lift_disk_ == i ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
-  lift_disk_ = -1;
-  if (!(own.norm() < settings_.sleep_speed &&
-        std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
-    return;
-  ++stamp_;
-  boost::container::small_vector<int, 256> group{i};  // (no allocation up to 256 disks)
-  mark_[i] = stamp_;
-  for (std::size_t k = 0; k < group.size(); ++k) {
-    // Once i's own neighbours are in, i can be tested: it is supported by exactly the members it
-    // touches, all of which are in (the ones further out only matter to them), and the pruning
-    // below would test it first. So an unsupported i fails here, before the group is built.
-    if (k == 1 && !supported(i)) return;
-    const Disk& d = disks_[group[k]];
-    const Vec2 p = position_at(d, time_);
-    for_neighbour_disks(d.cell, [&](int j) {
-      if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
-      const Disk& o = disks_[j];
-      if (mark_[j] == stamp_ || o.asleep || !slow(o)) return;  // (i itself is marked)
-      if (touching(d, p, o)) {
-        mark_[j] = stamp_;
-        group.push_back(j);
-      }
-    });
-  }
-  // Iterated removal of the unsupported members. Support only shrinks as members leave, so what
-  // remains does not depend on the order: each member is tested once, and again only when a
-  // member touching it has left.
-  boost::container::small_vector<int, 256> untested(group.rbegin(), group.rend());
-  while (!untested.empty()) {
-    const int j = untested.back();
-    untested.pop_back();
-    if (mark_[j] != stamp_ || supported(j)) continue;
-    mark_[j] = 0;  // out of the group
-    if (j == i) return;
-    const Disk& d = disks_[j];
-    const Vec2 p = position_at(d, time_);
-    for (int k : group)
-      if (mark_[k] == stamp_ && touching(d, p, disks_[k])) untested.push_back(k);
-  }
-  boost::container::small_vector<int, 256> members;
-  for (int j : group)
-    if (mark_[j] == stamp_) members.push_back(j);
-  for (int j : members) {
-    update(j);
-    Disk& d = disks_[j];
-    d.asleep = true;
-    d.vel = Vec2::Zero();
-    d.omega = 0.0;
-    ++d.count;
-    ++sleeps_;
-    queue_.clear(j);
-  }
-  // A sleeper has no events of its own: the awake neighbours predicted their contacts with it as
-  // with a falling disk, so they predict again, now against an immovable one.
-  ++stamp_;
-  for (int j : members)
-    for_neighbour_disks(disks_[j].cell, [&](int k) {
-      if (!disks_[k].asleep && mark_[k] != stamp_) {
-        mark_[k] = stamp_;
-        predict(k);
-      }
-    });
-}
-
-// Static support (see the top of the file), by walls, corners, sleepers and the members of the
-// current sleep group (mark_ == stamp_). Contact normals point from the contact to the centre;
-// forces are scaled by m |g|, so the weight to balance is the unit vector up = -g / |g|.
-bool EdmdEngine::supported(int i) const {
-  const Disk& d = disks_[i];
-  const Vec2 p = position_at(d, time_);
-  boost::container::small_vector<Vec2, 16> normals;  // no allocation for up to 16 contacts
-  for (int w : cells_[d.cell].walls) {
-    if (!wall_live_[w]) continue;
-    const Vec2 dr = p - closest_point(walls_[w].segment, p);
-    const double dist = dr.norm();
-    if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius)
-      normals.push_back(dr / dist);
-  }
-  for_neighbour_disks(d.cell, [&](int j) {
-    if (j == i || !(disks_[j].asleep || mark_[j] == stamp_)) return;
-    const Disk& o = disks_[j];
-    const Vec2 dr = min_image(p - position_at(o, time_));
-    const double dist = dr.norm();
-    if (dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius))
-      normals.push_back(dr / dist);
-  });
-  const Vec2 up = -gravity_.normalized();
-  for (const Vec2& n : normals)
-    if (n.dot(up) >= cos_support_angle_) return true;
-  const double mu = material_.friction;
-  for (std::size_t a = 0; a < normals.size(); ++a)
-    for (std::size_t b = a + 1; b < normals.size(); ++b) {
-      const Vec2& na = normals[a];
-      const Vec2& nb = normals[b];
-      const double det = cross(na, nb);
-      if (std::abs(det) < 1e-12) continue;  // parallel contacts: the single test covers them
-      // N_a na + N_b nb = up - T (ta - tb): Cramer's rule gives N_k(T) = c_k - T e_k.
-      const Vec2 dt = perp(na) - perp(nb);
-      const double ca = cross(up, nb) / det, cb = cross(na, up) / det;
-      const double ea = cross(dt, nb) / det, eb = cross(na, dt) / det;
-      if (mu == 0.0) {
-        if (ca >= 0.0 && cb >= 0.0) return true;
-        continue;
-      }
-      // N_k(T) >= |T| / mu  <=>  T (e_k + 1/mu) <= c_k  and  T (e_k - 1/mu) <= c_k
-      double lo = -geometry::kNever, hi = geometry::kNever;
-      bool ok = true;
-      auto bound = [&](double coef, double rhs) {
-        if (coef > 0.0)
-          hi = std::min(hi, rhs / coef);
-        else if (coef < 0.0)
-          lo = std::max(lo, rhs / coef);
-        else if (rhs < 0.0)
-          ok = false;
-      };
-      bound(ea + 1.0 / mu, ca);
-      bound(ea - 1.0 / mu, ca);
-      bound(eb + 1.0 / mu, cb);
-      bound(eb - 1.0 / mu, cb);
-      if (ok && lo <= hi) return true;
-    }
-  return false;
-}
-
-void EdmdEngine::wake(int i, std::vector<int>& woken) {
-  Disk& d = disks_[i];
-  if (!d.asleep) return;
-  d.asleep = false;
-  d.t = time_;
-  d.vel = Vec2::Zero();
-  d.omega = 0.0;
-  ++d.count;
-  ++wakes_;
-  woken.push_back(i);
-}
-
-// Wake `sources` (if asleep) and, transitively, every sleeper touching a disk of the cascade
-// that is no longer statically supported by walls, corners and the remaining sleepers (the same
-// test as for falling asleep, so that a sleeper is always supported by immovable things): the
-// sleepers resting on a woken disk wake, those it rests on stay asleep. The sources themselves are
-// included even if awake (place_disk uses that). Every disk woken here is re-predicted.
-void EdmdEngine::wake_cascade(std::vector<int> sources) {
-  ++stamp_;  // no sleep group: supported() counts walls, corners and sleepers only
-  std::vector<int> woken;
-  std::vector<int> todo;
-  for (int s : sources) {
-    wake(s, woken);
-    todo.push_back(s);
-  }
-  while (!todo.empty()) {
-    const int i = todo.back();
-    todo.pop_back();
-    const Disk& d = disks_[i];
-    const Vec2 p = position_at(d, time_);
-    for_neighbour_disks(d.cell, [&](int j) {
-      if (j == i || !disks_[j].asleep) return;
-      if (touching(d, p, disks_[j]) && !supported(j)) {
-        wake(j, woken);
-        todo.push_back(j);
-      }
-    });
-  }
-  for (int i : woken) predict(i);
-}
-
-// ------------------------------------------------------------------------------------------------
 // Guards and checks
 
 void EdmdEngine::stall_guard(const Event& ev) {
@@ -1131,136 +727,6 @@ void EdmdEngine::check_overlaps(const Event& ev) const {
                                " m after " + describe_event(ev) + ".");
     }
   }
-}
-
-// ------------------------------------------------------------------------------------------------
-// Interface
-
-void EdmdEngine::apply_impulses(const std::vector<Vec2>& impulses) {
-  if (impulses.size() != disks_.size())
-    throw std::invalid_argument("EdmdEngine::apply_impulses: got " +
-                                std::to_string(impulses.size()) + " impulses for " +
-                                std::to_string(disks_.size()) + " disks.");
-  ++kicks_;
-  std::vector<int> kicked;
-  for (std::size_t k = 0; k < disks_.size(); ++k) {
-    const int i = static_cast<int>(k);
-    if (!finite(impulses[k]))
-      throw std::invalid_argument("EdmdEngine::apply_impulses: impulse " + std::to_string(i) +
-                                  " is not finite.");
-    update(i);
-    if (impulses[k].squaredNorm() > 0.0) kicked.push_back(i);
-  }
-  wake_cascade(kicked);
-  for (int i : kicked) {
-    disks_[i].vel += impulses[i] * disks_[i].inv_mass;
-    ++disks_[i].count;
-  }
-  for (std::size_t k = 0; k < disks_.size(); ++k) predict(static_cast<int>(k));
-}
-
-void EdmdEngine::place_disk(int id, const Vec2& position) {
-  if (id < 0 || id >= static_cast<int>(disks_.size()))
-    throw std::invalid_argument("EdmdEngine::place_disk: no disk " + std::to_string(id) + ".");
-  if (!finite(position))
-    throw std::invalid_argument("EdmdEngine::place_disk: the position is not finite.");
-  update(id);
-  wake_cascade({id});  // sleepers that leaned on it at its old place
-  Disk& d = disks_[id];
-  d.pos = wrap(position);
-  d.vel = Vec2::Zero();
-  d.omega = 0.0;
-  d.reported = false;
-  d.last_collision = -1e300;
-  ++d.count;
-  unlink(id);
-  link(id, cell_of(d.pos));
-  predict(id);
-}
-
-DiskState EdmdEngine::state(int id) const {
-  const Disk& d = disks_.at(id);
-  DiskState s;
-  s.position = wrap(position_at(d, time_));
-  s.velocity = velocity_at(d, time_);
-  s.angle = d.asleep ? d.angle : d.angle + d.omega * (time_ - d.t);
-  s.omega = d.omega;
-  return s;
-}
-
-void EdmdEngine::remove_wall(int index) {
-  if (index < 0 || index >= static_cast<int>(walls_.size()))
-    throw std::invalid_argument("EdmdEngine::remove_wall: no wall " + std::to_string(index) + ".");
-  if (!walls_[index].removable)
-    throw std::invalid_argument("EdmdEngine::remove_wall: wall " + std::to_string(index) +
-                                " is not removable.");
-  if (!wall_live_[index]) return;
-  // Sleepers touching the wall (its interior or its ends) wake, with their cascade.
-  std::vector<int> touching;
-  for (std::size_t k = 0; k < disks_.size(); ++k) {
-    const Disk& d = disks_[k];
-    if (d.asleep &&
-        distance(walls_[index].segment, d.pos) - d.radius < settings_.contact_gap * d.radius)
-      touching.push_back(static_cast<int>(k));
-  }
-  wall_live_[index] = false;
-  for (int c : wall_corners_[index])
-    if (c >= 0) --corners_[c].live_walls;
-  wake_cascade(touching);
-  for (std::size_t k = 0; k < disks_.size(); ++k) predict(static_cast<int>(k));
-}
-
-double EdmdEngine::energy() const {
-  double e = 0.0;
-  for (const Disk& d : disks_) {
-    const Vec2 p = position_at(d, time_), v = velocity_at(d, time_);
-    e += 0.5 * d.mass * v.squaredNorm() + 0.5 * d.omega * d.omega / d.inv_inertia -
-         d.mass * gravity_.dot(p);
-  }
-  return e;
-}
-
-nlohmann::json EdmdEngine::settings() const {
-  EdmdSettings copy = settings_;
-  SettingsRegistry r;
-  copy.describe(r);
-  nlohmann::json j = r.to_json();
-  j["edmd"]["material"] = {{"restitution", material_.restitution},
-                           {"friction", material_.friction},
-                           {"tangential_restitution", material_.tangential_restitution}};
-  j["edmd"]["gravity"] = {gravity_.x(), gravity_.y()};
-  return j;
-}
-
-nlohmann::json EdmdEngine::counters() const {
-  nlohmann::json events;
-  long long total = 0;
-  for (int k = 1; k < kNumEventKinds; ++k) {
-    events[to_string(static_cast<EventKind>(k))] = executed_[k];
-    total += executed_[k];
-  }
-  long long asleep = 0;
-  double kinetic_integral = kinetic_integral_;  // plus the flights not yet streamed to time()
-  for (const Disk& d : disks_) {
-    asleep += d.asleep ? 1 : 0;
-    if (!d.asleep) kinetic_integral += flight_kinetic_integral(d, time_ - d.t);
-  }
-  return {{"events", events},
-          {"events_total", total},
-          {"stale", stale_},
-          {"rejected", rejected_},
-          {"predictions", predictions_},
-          {"sleeps", sleeps_},
-          {"wakes", wakes_},
-          {"lifts", lifts_},
-          {"elastic_tc", elastic_tc_},
-          {"kicks", kicks_},
-          {"nudges", nudges_},
-          {"jams", jams_},
-          {"forced_sleeps", forced_sleeps_},
-          {"asleep_now", asleep},
-          {"virial", virial_},
-          {"kinetic_time_integral", kinetic_integral}};
 }
 
 }  // namespace clogsim

@@ -58,7 +58,7 @@ struct EdmdSettings {
   /// [s] Crash barrier: collisions of one disk closer than this count as "the same instant".
   double instant_time = 1e-12;
 
-  /// Largest number of slow disks that fall asleep together (group sleeping, edmd_engine.cpp):
+  /// Largest number of slow disks that fall asleep together (group sleeping, edmd_sleep.cpp):
   /// a bound on the cost of one attempt. The default exceeds the paper's 250 disks, so that a
   /// slow pile can fall asleep as a whole (measured with 64 and tc = 1e-6: a slow awake pile
   /// larger than the cap failed ~4e4 group attempts per wall second, cut off from its supports).

@@ -1,0 +1,213 @@
+// Sleeping disks, the event-driven engine's remedy for resting contacts under gravity (see the
+// SLEEPING and CRASH BARRIER paragraphs at the top of edmd_engine.cpp): group sleeping with the
+// static support test, the forced sleep of a jammed disk, and the wake cascade.
+#include <boost/container/small_vector.hpp>
+#include <cmath>
+#include <vector>
+
+#include "events/edmd_engine.hpp"
+#include "events/edmd_engine_internal.hpp"
+#include "geometry/contact_time.hpp"
+
+namespace clogsim {
+
+// A disk still jammed against immovable bodies after the plastic stop and the pocket lift is
+// locked in its cage at this instant: it falls asleep without the support test.
+void EdmdEngine::force_sleep(int i) {
+  Disk& d = disks_[i];
+  if (d.asleep || settings_.sleep_speed <= 0.0) return;
+  ++forced_sleeps_;
+  d.asleep = true;
+  d.vel = Vec2::Zero();
+  d.omega = 0.0;
+  ++d.count;
+  ++sleeps_;
+  queue_.clear(i);
+  for_neighbour_disks(d.cell, [&](int j) {
+    if (j != i && !disks_[j].asleep) predict(j);
+  });
+}
+
+bool EdmdEngine::slow(const Disk& d) const {
+  const double s = settings_.sleep_speed;
+  return velocity_at(d, time_).norm() < s && std::abs(d.omega) * d.radius < s;
+}
+
+// Group sleeping. Right after a collision of a slow disk i: collect the slow awake disks touching
+// i, and those touching them, up to edmd.sleep_group disks (breadth first from i). Then remove,
+// until nothing changes, every member that is not statically supported by walls, corners,
+// sleepers and the remaining members. If i survives, the whole remaining group falls asleep at
+// once: each member rests on things that no longer move, so nothing is left floating when an
+// awake slow support would otherwise have left.
+void EdmdEngine::try_sleep(int i) {
+  Disk& d0 = disks_[i];
+  if (d0.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
+  // The lift of this very collision does not count against sleeping (it only exists to keep an
+  // unsupported resting disk from colliding at t = 0 forever).
+  const Vec2 own = lift_disk_ == i ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
+  lift_disk_ = -1;
+  if (!(own.norm() < settings_.sleep_speed &&
+        std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
+    return;
+  ++stamp_;
+  boost::container::small_vector<int, 256> group{i};  // (no allocation up to 256 disks)
+  mark_[i] = stamp_;
+  for (std::size_t k = 0; k < group.size(); ++k) {
+    // Once i's own neighbours are in, i can be tested: it is supported by exactly the members it
+    // touches, all of which are in (the ones further out only matter to them), and the pruning
+    // below would test it first. So an unsupported i fails here, before the group is built.
+    if (k == 1 && !supported(i)) return;
+    const Disk& d = disks_[group[k]];
+    const Vec2 p = position_at(d, time_);
+    for_neighbour_disks(d.cell, [&](int j) {
+      if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
+      const Disk& o = disks_[j];
+      if (mark_[j] == stamp_ || o.asleep || !slow(o)) return;  // (i itself is marked)
+      if (touching(d, p, o)) {
+        mark_[j] = stamp_;
+        group.push_back(j);
+      }
+    });
+  }
+  // Iterated removal of the unsupported members. Support only shrinks as members leave, so what
+  // remains does not depend on the order: each member is tested once, and again only when a
+  // member touching it has left.
+  boost::container::small_vector<int, 256> untested(group.rbegin(), group.rend());
+  while (!untested.empty()) {
+    const int j = untested.back();
+    untested.pop_back();
+    if (mark_[j] != stamp_ || supported(j)) continue;
+    mark_[j] = 0;  // out of the group
+    if (j == i) return;
+    const Disk& d = disks_[j];
+    const Vec2 p = position_at(d, time_);
+    for (int k : group)
+      if (mark_[k] == stamp_ && touching(d, p, disks_[k])) untested.push_back(k);
+  }
+  boost::container::small_vector<int, 256> members;
+  for (int j : group)
+    if (mark_[j] == stamp_) members.push_back(j);
+  for (int j : members) {
+    update(j);
+    Disk& d = disks_[j];
+    d.asleep = true;
+    d.vel = Vec2::Zero();
+    d.omega = 0.0;
+    ++d.count;
+    ++sleeps_;
+    queue_.clear(j);
+  }
+  // A sleeper has no events of its own: the awake neighbours predicted their contacts with it as
+  // with a falling disk, so they predict again, now against an immovable one.
+  ++stamp_;
+  for (int j : members)
+    for_neighbour_disks(disks_[j].cell, [&](int k) {
+      if (!disks_[k].asleep && mark_[k] != stamp_) {
+        mark_[k] = stamp_;
+        predict(k);
+      }
+    });
+}
+
+// Static support (see the top of the file), by walls, corners, sleepers and the members of the
+// current sleep group (mark_ == stamp_). Contact normals point from the contact to the centre;
+// forces are scaled by m |g|, so the weight to balance is the unit vector up = -g / |g|.
+bool EdmdEngine::supported(int i) const {
+  const Disk& d = disks_[i];
+  const Vec2 p = position_at(d, time_);
+  boost::container::small_vector<Vec2, 16> normals;  // no allocation for up to 16 contacts
+  for (int w : cells_[d.cell].walls) {
+    if (!wall_live_[w]) continue;
+    const Vec2 dr = p - closest_point(walls_[w].segment, p);
+    const double dist = dr.norm();
+    if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius)
+      normals.push_back(dr / dist);
+  }
+  for_neighbour_disks(d.cell, [&](int j) {
+    if (j == i || !(disks_[j].asleep || mark_[j] == stamp_)) return;
+    const Disk& o = disks_[j];
+    const Vec2 dr = min_image(p - position_at(o, time_));
+    const double dist = dr.norm();
+    if (dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius))
+      normals.push_back(dr / dist);
+  });
+  const Vec2 up = -gravity_.normalized();
+  for (const Vec2& n : normals)
+    if (n.dot(up) >= cos_support_angle_) return true;
+  const double mu = material_.friction;
+  for (std::size_t a = 0; a < normals.size(); ++a)
+    for (std::size_t b = a + 1; b < normals.size(); ++b) {
+      const Vec2& na = normals[a];
+      const Vec2& nb = normals[b];
+      const double det = cross(na, nb);
+      if (std::abs(det) < 1e-12) continue;  // parallel contacts: the single test covers them
+      // N_a na + N_b nb = up - T (ta - tb): Cramer's rule gives N_k(T) = c_k - T e_k.
+      const Vec2 dt = perp(na) - perp(nb);
+      const double ca = cross(up, nb) / det, cb = cross(na, up) / det;
+      const double ea = cross(dt, nb) / det, eb = cross(na, dt) / det;
+      if (mu == 0.0) {
+        if (ca >= 0.0 && cb >= 0.0) return true;
+        continue;
+      }
+      // N_k(T) >= |T| / mu  <=>  T (e_k + 1/mu) <= c_k  and  T (e_k - 1/mu) <= c_k
+      double lo = -geometry::kNever, hi = geometry::kNever;
+      bool ok = true;
+      auto bound = [&](double coef, double rhs) {
+        if (coef > 0.0)
+          hi = std::min(hi, rhs / coef);
+        else if (coef < 0.0)
+          lo = std::max(lo, rhs / coef);
+        else if (rhs < 0.0)
+          ok = false;
+      };
+      bound(ea + 1.0 / mu, ca);
+      bound(ea - 1.0 / mu, ca);
+      bound(eb + 1.0 / mu, cb);
+      bound(eb - 1.0 / mu, cb);
+      if (ok && lo <= hi) return true;
+    }
+  return false;
+}
+
+void EdmdEngine::wake(int i, std::vector<int>& woken) {
+  Disk& d = disks_[i];
+  if (!d.asleep) return;
+  d.asleep = false;
+  d.t = time_;
+  d.vel = Vec2::Zero();
+  d.omega = 0.0;
+  ++d.count;
+  ++wakes_;
+  woken.push_back(i);
+}
+
+// Wake `sources` (if asleep) and, transitively, every sleeper touching a disk of the cascade
+// that is no longer statically supported by walls, corners and the remaining sleepers (the same
+// test as for falling asleep, so that a sleeper is always supported by immovable things): the
+// sleepers resting on a woken disk wake, those it rests on stay asleep. The sources themselves are
+// included even if awake (place_disk uses that). Every disk woken here is re-predicted.
+void EdmdEngine::wake_cascade(std::vector<int> sources) {
+  ++stamp_;  // no sleep group: supported() counts walls, corners and sleepers only
+  std::vector<int> woken;
+  std::vector<int> todo;
+  for (int s : sources) {
+    wake(s, woken);
+    todo.push_back(s);
+  }
+  while (!todo.empty()) {
+    const int i = todo.back();
+    todo.pop_back();
+    const Disk& d = disks_[i];
+    const Vec2 p = position_at(d, time_);
+    for_neighbour_disks(d.cell, [&](int j) {
+      if (j == i || !disks_[j].asleep) return;
+      if (touching(d, p, disks_[j]) && !supported(j)) {
+        wake(j, woken);
+        todo.push_back(j);
+      }
+    });
+  }
+  for (int i : woken) predict(i);
+}
+
+}  // namespace clogsim
