@@ -118,6 +118,18 @@ TEST(Sweep, SameResultsWithOneOrTwoJobsAndWithThreeShardsMerged) {
             0)
       << slurp(log);
   EXPECT_EQ(ref, deterministic_part(dir / "mpi" / "results.csv"));
+  // Sharded under MPI: rank 0 must leave results.csv to --merge (other shards share the folder),
+  // also while its shard runs; the merged file is the same.
+  for (const char* shard : {"2/3", "1/3", "3/3"}) {
+    ASSERT_EQ(run({CLOGSIM_TEST_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", "2",
+                   CLOGSIM_BIN, "sweep", ini, "--out", dir / "mpi_sh", "--shard", shard},
+                  log),
+              0)
+        << slurp(log);
+    EXPECT_FALSE(fs::exists(dir / "mpi_sh" / "results.csv")) << "after MPI shard " << shard;
+  }
+  ASSERT_EQ(run({"sweep", "--merge", dir / "mpi_sh"}, log), 0) << slurp(log);
+  EXPECT_EQ(ref, deterministic_part(dir / "mpi_sh" / "results.csv"));
 #endif
   if (!HasFailure()) fs::remove_all(dir);
 }
