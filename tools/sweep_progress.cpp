@@ -1,0 +1,173 @@
+// The progress of `clogsim sweep`: a line redrawn on a terminal (done / total, running, failed,
+// ETA), or, in a log, a line every --log-every seconds with how far each running realization has
+// got. The ETA comes from the running realizations' own pace (their summary.json).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tools/sweep.hpp"
+
+namespace fs = std::filesystem;
+
+namespace clogsim {
+
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// A wall time for a log line: seconds below 2 minutes, minutes below 2 hours, hours above.
+std::string wall_time(double seconds) {
+  char buf[32];
+  if (seconds < 120.0)
+    std::snprintf(buf, sizeof buf, "~%.0f s", seconds);
+  else if (seconds < 7200.0)
+    std::snprintf(buf, sizeof buf, "~%.0f min", seconds / 60.0);
+  else
+    std::snprintf(buf, sizeof buf, "~%.1f h", seconds / 3600.0);
+  return buf;
+}
+}  // namespace
+
+SweepProgress::SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run,
+                             const fs::path& dir, double log_every, double duration)
+    : total_(total),
+      done_(already_done),
+      to_run_(to_run),
+      dir_(dir),
+      log_every_(log_every),
+      duration_(duration),
+      tty_(isatty(STDERR_FILENO)),
+      start_(now_seconds()),
+      last_log_(start_) {
+  std::fprintf(stderr, "clogsim sweep: %zu realizations, %zu already done, %zu to run\n", total_,
+               done_, to_run_);
+}
+
+void SweepProgress::started(const SweepItem& item) {
+  running_.insert(item.name);
+}
+
+void SweepProgress::finished(const SweepItem& item, int status) {
+  running_.erase(item.name);
+  std::string what;
+  if (status == 0) {
+    ++done_;
+    ++ran_;
+    try {
+      const auto s =
+          nlohmann::json::parse(read_text_file(dir_ / "runs" / item.name / "summary.json"));
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "Q=%.4f /s  arches=%ld  wall=%.1f s", s["Q"].get<double>(),
+                    s["arches_removed"].get<long>(), s["wall_seconds"].get<double>());
+      what = buf;
+    } catch (const std::exception&) {
+      what = "done";
+    }
+  } else {
+    ++failed_;
+    what = status == 130  ? "interrupted"
+           : status > 128 ? "FAILED: killed by signal " + std::to_string(status - 128)
+                          : "FAILED: exit status " + std::to_string(status);
+  }
+  if (tty_ && status == 0) return;  // the progress line says it
+  std::fprintf(stderr, "%sclogsim sweep: [%zu/%zu] %s  %s\n", tty_ ? "\r\033[K" : "", done_, total_,
+               item.name.c_str(), what.c_str());
+}
+
+void SweepProgress::redraw() {
+  const double now = now_seconds();
+  if (!tty_) {
+    if (log_every_ > 0.0 && now - last_log_ >= log_every_) log_running();
+    return;
+  }
+  const double elapsed = now - start_;
+  const std::size_t left = to_run_ - ran_ - failed_;
+  // The running realizations' pace (which counts what they have done: an event-driven one takes
+  // hours), else the time per finished realization.
+  if (now - last_eta_read_ >= 5.0) {
+    last_eta_read_ = now;
+    eta_ = eta_from_running(running_paces(), left - std::min(left, running_.size()), duration_);
+  }
+  char eta[32] = "?";
+  if (std::isfinite(eta_))
+    std::snprintf(eta, sizeof eta, "%s", wall_time(eta_).c_str());
+  else if (ran_ > 0)
+    std::snprintf(eta, sizeof eta, "%.0f s", elapsed * double(left) / double(ran_));
+  std::fprintf(stderr, "\r\033[Ksweep: %zu/%zu done  %zu running  %zu failed  %.0f s  ETA %s",
+               done_, total_, running_.size(), failed_, elapsed, eta);
+  std::fflush(stderr);
+}
+
+double eta_from_running(const std::vector<RunningPace>& running, std::size_t waiting,
+                        double duration) {
+  double longest = 0.0, total = 0.0, pace_sum = 0.0;
+  int paced = 0;
+  for (const auto& r : running) {
+    if (!(r.t > 0.0)) continue;
+    const double pace = r.wall / r.t, left = pace * std::max(0.0, duration - r.t);
+    longest = std::max(longest, left);
+    total += left;
+    pace_sum += pace;
+    ++paced;
+  }
+  if (paced == 0) return std::numeric_limits<double>::quiet_NaN();
+  total += double(waiting) * pace_sum / paced * duration;
+  return std::max(longest, total / double(std::max<std::size_t>(1, running.size())));
+}
+
+std::vector<RunningPace> SweepProgress::running_paces() const {
+  std::vector<RunningPace> paces;
+  for (const auto& name : running_) {
+    RunningPace p;  // t = 0: no summary before the first second of discharge
+    try {
+      const auto s = nlohmann::json::parse(read_text_file(dir_ / "runs" / name / "summary.json"));
+      p = {s["duration"].get<double>(), s["wall_seconds"].get<double>()};
+    } catch (const std::exception&) {
+    }
+    paces.push_back(p);
+  }
+  return paces;
+}
+
+// One line for logs: what is done, and how far each running realization has got (its
+// summary.json, rewritten every simulated second of the discharge).
+void SweepProgress::log_running() {
+  last_log_ = now_seconds();
+  std::string line;
+  for (const auto& name : running_) {
+    std::string at = "starting or settling";  // no summary before the first second of discharge
+    try {
+      const auto s = nlohmann::json::parse(read_text_file(dir_ / "runs" / name / "summary.json"));
+      const double t = s["duration"].get<double>(), wall = s["wall_seconds"].get<double>();
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "t = %.0f of %.0f s, %ld exits", t, duration_,
+                    s["exits_original"].get<long>() + s["exits_added"].get<long>());
+      at = buf;
+      // The pace so far (wall seconds per simulated second, the settling included, over every
+      // process that has run it) applied to the discharge left.
+      if (t > 0.0 && t < duration_) at += ", " + wall_time(wall / t * (duration_ - t)) + " left";
+    } catch (const std::exception&) {
+    }
+    line += (line.empty() ? "" : "; ") + name + " (" + at + ")";
+  }
+  std::fprintf(stderr, "clogsim sweep: %zu/%zu done, %zu failed, %.0f s elapsed; running: %s\n",
+               done_, total_, failed_, last_log_ - start_, line.empty() ? "none" : line.c_str());
+  std::fflush(stderr);
+}
+
+void SweepProgress::end() {
+  if (tty_) std::fprintf(stderr, "\n");
+  std::fprintf(stderr, "clogsim sweep: %zu/%zu done, %zu failed or interrupted, %.1f s\n", done_,
+               total_, failed_, now_seconds() - start_);
+}
+
+}  // namespace clogsim
