@@ -1,5 +1,5 @@
 // What the experiment layer calls on the event-driven engine between two advances: kicks
-// (apply_impulses), re-injection (place_disk), removing the gate (remove_wall), and reading states,
+// (apply_impulses), re-injection (place_disk), opening the lid (remove_wall), and reading states,
 // energy, settings and counters. Checkpoints are in edmd_checkpoint.cpp.
 #include <stdexcept>
 #include <string>
