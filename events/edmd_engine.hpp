@@ -142,6 +142,7 @@ class EdmdEngine final : public Engine {
   void record_lift(int i, const Vec2& n, double approach, double e);
   void finish_immovable_contact(int i, const Vec2& n);
   bool jammed(Disk& d);
+  void fall_asleep(int i);
   void force_sleep(int i);
   bool slow(const Disk& d) const;
   void try_sleep(int i);

@@ -11,18 +11,25 @@
 
 namespace clogsim {
 
-// A disk still jammed against immovable bodies after the plastic stop and the pocket lift is
-// locked in its cage at this instant: it falls asleep without the support test.
-void EdmdEngine::force_sleep(int i) {
+// Disk i stops at time_ (velocity and spin 0, no gravity) and leaves the queue.
+void EdmdEngine::fall_asleep(int i) {
+  update(i);
   Disk& d = disks_[i];
-  if (d.asleep || settings_.sleep_speed <= 0.0) return;
-  ++forced_sleeps_;
   d.asleep = true;
   d.vel = Vec2::Zero();
   d.omega = 0.0;
   ++d.count;
   ++sleeps_;
   queue_.clear(i);
+}
+
+// A disk still jammed against immovable bodies after the plastic stop and the pocket lift is
+// locked in its cage at this instant: it falls asleep without the support test.
+void EdmdEngine::force_sleep(int i) {
+  Disk& d = disks_[i];
+  if (d.asleep || settings_.sleep_speed <= 0.0) return;
+  ++forced_sleeps_;
+  fall_asleep(i);
   for_neighbour_disks(d.cell, [&](int j) {
     if (j != i && !disks_[j].asleep) predict(j);
   });
@@ -87,16 +94,7 @@ void EdmdEngine::try_sleep(int i) {
   boost::container::small_vector<int, 256> members;
   for (int j : group)
     if (mark_[j] == stamp_) members.push_back(j);
-  for (int j : members) {
-    update(j);
-    Disk& d = disks_[j];
-    d.asleep = true;
-    d.vel = Vec2::Zero();
-    d.omega = 0.0;
-    ++d.count;
-    ++sleeps_;
-    queue_.clear(j);
-  }
+  for (int j : members) fall_asleep(j);
   // A sleeper has no events of its own: the awake neighbours predicted their contacts with it as
   // with a falling disk, so they predict again, now against an immovable one.
   ++stamp_;
