@@ -107,9 +107,9 @@ void EdmdEngine::try_sleep(int i) {
     });
 }
 
-// Static support (see the top of the file), by walls, corners, sleepers and the members of the
-// current sleep group (mark_ == stamp_). Contact normals point from the contact to the centre;
-// forces are scaled by m |g|, so the weight to balance is the unit vector up = -g / |g|.
+// Static support (see SLEEPING at the top of edmd_engine.cpp), by walls, corners, sleepers and the
+// members of the current sleep group (mark_ == stamp_). Contact normals point from the contact to
+// the centre; forces are scaled by m |g|, so the weight to balance is up = -g / |g|.
 bool EdmdEngine::supported(int i) const {
   const Disk& d = disks_[i];
   const Vec2 p = position_at(d, time_);
