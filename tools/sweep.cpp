@@ -105,6 +105,10 @@ std::string read_text_file(const fs::path& p) {
   return ss.str();
 }
 
+nlohmann::json run_summary(const fs::path& dir, const std::string& name) {
+  return nlohmann::json::parse(read_text_file(dir / "runs" / name / "summary.json"));
+}
+
 long long event_count(const nlohmann::json& summary) {
   if (!summary.contains("counters")) return -1;
   const auto& c = summary["counters"];
@@ -342,7 +346,7 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
       missing.push_back(item.name);
       continue;
     }
-    const auto s = nlohmann::json::parse(read_text_file(dir / "runs" / item.name / "summary.json"));
+    const auto s = run_summary(dir, item.name);
     const long long n_events = event_count(s);
     const std::string events = n_events < 0 ? "" : std::to_string(n_events);
     // Integrity (empty for summaries written before it was recorded): disks that left through a

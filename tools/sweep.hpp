@@ -30,6 +30,10 @@ namespace clogsim {
 /// The whole content of file p ("" if it cannot be opened).
 std::string read_text_file(const std::filesystem::path& p);
 
+/// The summary.json of run `name` in sweep folder `dir` (rewritten every simulated second of the
+/// discharge); throws if it does not exist yet or cannot be parsed.
+nlohmann::json run_summary(const std::filesystem::path& dir, const std::string& name);
+
 /// The engine's event count (edmd: "events_total") or step count (box2d: "steps") from the
 /// "counters" of a run's summary.json; -1 if it has none.
 long long event_count(const nlohmann::json& summary);

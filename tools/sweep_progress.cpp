@@ -35,6 +35,7 @@ std::string wall_time(double seconds) {
     std::snprintf(buf, sizeof buf, "~%.1f h", seconds / 3600.0);
   return buf;
 }
+
 }  // namespace
 
 SweepProgress::SweepProgress(std::size_t total, std::size_t already_done, std::size_t to_run,
@@ -63,8 +64,7 @@ void SweepProgress::finished(const SweepItem& item, int status) {
     ++done_;
     ++ran_;
     try {
-      const auto s =
-          nlohmann::json::parse(read_text_file(dir_ / "runs" / item.name / "summary.json"));
+      const auto s = run_summary(dir_, item.name);
       char buf[128];
       std::snprintf(buf, sizeof buf, "Q=%.4f /s  arches=%ld  wall=%.1f s", s["Q"].get<double>(),
                     s["arches_removed"].get<long>(), s["wall_seconds"].get<double>());
@@ -129,7 +129,7 @@ std::vector<RunningPace> SweepProgress::running_paces() const {
   for (const auto& name : running_) {
     RunningPace p;  // t = 0: no summary before the first second of discharge
     try {
-      const auto s = nlohmann::json::parse(read_text_file(dir_ / "runs" / name / "summary.json"));
+      const auto s = run_summary(dir_, name);
       p = {s["duration"].get<double>(), s["wall_seconds"].get<double>()};
     } catch (const std::exception&) {
     }
@@ -146,7 +146,7 @@ void SweepProgress::log_running() {
   for (const auto& name : running_) {
     std::string at = "starting or settling";  // no summary before the first second of discharge
     try {
-      const auto s = nlohmann::json::parse(read_text_file(dir_ / "runs" / name / "summary.json"));
+      const auto s = run_summary(dir_, name);
       const double t = s["duration"].get<double>(), wall = s["wall_seconds"].get<double>();
       char buf[128];
       std::snprintf(buf, sizeof buf, "t = %.0f of %.0f s, %ld exits", t, duration_,
