@@ -51,8 +51,9 @@
 //    (e = 1, friction kept) if either collided less than tc ago. It stops the finite-time collapse
 //    of awake clusters (simultaneous multi-contact impacts). Not against immovable bodies: there
 //    collapse needs gravity (handled by the lift and sleeping), and a rattler caged by sleepers
-//    would bounce elastically forever (measured: it did). Measured: tc = 1e-5 s makes a dense
-//    pile elastic (its collisions are ~1e-6 s apart) and floods the queue; 1e-7 s is the default;
+//    would bounce elastically forever (measured: it did). 1e-7 s is the default; longer times
+//    make most of a dense pile's collisions elastic (they are ~1e-6 s apart) and cost fewer
+//    events, 0.4 of the default's from 1e-6 s to 1e-4 s (validation/gas/README.md, TC table);
 //    tc = 0 locks the deposit's first landing into a cycle (a disk in the pocket of two awake disks
 //    hitting them alternately at one instant: 3.8e10 events per simulated second).
 //    edmd.tc_speed (default 0: off) restricts it to collisions whose normal approach speed is
