@@ -6,6 +6,8 @@ usage: table.py [--by-added] FILE.csv ...
 For each file: clogged states, trials, trials in which the clog broke (the first disk left
 through the aperture), states that broke in every one of their trials, the median time to the
 break, and (files with the column) the median drift of the arch disks in the trials that held.
+Files without an `outcome` column (the arch-angle tables beside them) are left out, with a line on
+standard error.
 With --by-added: all files pooled, one line for the arches with added disks and one for those
 without (files with the n_added column).
 """
@@ -40,6 +42,11 @@ def main(args):
     if not paths or any(p.startswith("-") for p in paths):
         print(__doc__.strip(), file=sys.stderr)
         return 2
+    trial_files = [p for p in paths if "outcome" in (csv.DictReader(open(p)).fieldnames or [])]
+    for p in paths:
+        if p not in trial_files:
+            print(f"table.py: {p}: no 'outcome' column, not a trial file; left out", file=sys.stderr)
+    paths = trial_files
     groups = [(p, None) for p in paths]
     if by_added:
         rows = []
