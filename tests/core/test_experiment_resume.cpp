@@ -47,9 +47,9 @@ void expect_same(const ExitRecord& a, const ExitRecord& b) {
 // Runs `settings` for 3 s, then again from each checkpoint; *out is the whole run's result.
 // arch_after_each_stop: the run removes an arch after 2 s (so each continuation redoes one).
 void expect_resumed_runs_match(const ExperimentSettings& settings, bool arch_after_each_stop,
-                               ExperimentResult* out) {
+                               ExperimentResult* out, std::uint64_t seed = 11) {
   const double duration = 3.0;
-  Experiment ex(settings, 11);
+  Experiment ex(settings, seed);
   EdmdEngine engine(ex.scene(), EdmdSettings{});
   Recorder whole;
   whole.engine = &engine;
@@ -61,7 +61,7 @@ void expect_resumed_runs_match(const ExperimentSettings& settings, bool arch_aft
 
   for (int k : {0, 1}) {  // continue from t = 1 s and from t = 2 s
     const ExperimentState state = experiment_state_from_json(whole.checkpoints[k].experiment);
-    Experiment again(settings, 11);
+    Experiment again(settings, seed);
     EdmdEngine restored(again.scene(), EdmdSettings{});
     restored.restore_state(nlohmann::json::from_cbor(whole.checkpoints[k].engine));
     Recorder rest;
@@ -95,7 +95,9 @@ void expect_resumed_runs_match(const ExperimentSettings& settings, bool arch_aft
 
 TEST(ExperimentResume, ContinuesFromACheckpointBitForBit) {
   ExperimentResult full;
-  expect_resumed_runs_match(small_silo(), true, &full);  // (a removal at 2.1 s)
+  // Seed 12 removes an arch after 2 s; seed 11 did until the rule's normal speed lost its
+  // rounding (collision_rule.cpp), which changed the trajectory.
+  expect_resumed_runs_match(small_silo(), true, &full, 12);
 }
 
 // experiment.reinjection = top: the queue of disks waiting for room at the top is part of the

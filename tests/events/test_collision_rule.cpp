@@ -345,5 +345,32 @@ TEST(CollisionRule, RejectsBadInput) {
   EXPECT_THROW(validate(CollisionRule{0.1, 0.5, 1.5}), std::invalid_argument);
 }
 
+// The engine's lift (events/edmd_engine.cpp, lifted_restitution) asks a disk that touches an
+// immovable body almost at rest for an outgoing normal speed v_min, as a restitution
+// e = v_min / approach: up to ~1e19. The rule must then give v_min, whatever the disk's spin: a
+// normal speed that carried the rounding of the spin term launched a disk at 129 m/s (the seventh
+// session of 2026-12-18, validation/paper/edmd-sweep/README.md).
+TEST(CollisionRule, HugeRestitutionOfTheLiftGivesTheAskedSpeedWhateverTheSpin) {
+  const double v_min = 8.6e-4;
+  int cases = 0;
+  for (int k = 0; k < 200; ++k) {
+    const double angle = 0.3 + 0.0137 * k;
+    const Vec2 n(std::cos(angle), std::sin(angle));
+    const Vec2 t = perp(n);
+    // Nearly tangential, barely approaching: the approach is what the engine computes.
+    const Vec2 v = 4e-8 * t - 1e-22 * n;
+    const double approach = -v.dot(n);
+    if (!(approach > 0.0)) continue;
+    ++cases;
+    const double e = v_min / approach;  // ~1e18-1e19
+    Body disk = uniform_disk(0.065, v, 1.026);
+    Body floor = wall();
+    collide(CollisionRule{e, 0.5, 0.0}, n, disk, floor);
+    EXPECT_NEAR(disk.velocity.dot(n), v_min, 1e-9 * v_min) << "k = " << k;
+    EXPECT_LT(disk.velocity.norm(), 0.1) << "k = " << k;
+  }
+  EXPECT_GT(cases, 100);
+}
+
 }  // namespace
 }  // namespace clogsim
