@@ -33,11 +33,12 @@ CollisionResult collide(const CollisionRule& rule, const Vec2& n, Body& b1, Body
   const Vec2 t = perp(n);
 
   // Relative velocity of the contact points: g = v1 - v2 - (R1 omega1 + R2 omega2) t.
-  const Vec2 g = b1.velocity - b2.velocity - (b1.radius * b1.omega + b2.radius * b2.omega) * t;
-  // The spin term is along t, so g.n is (v1 - v2).n exactly; taken from g, it would carry the
+  const Vec2 dv = b1.velocity - b2.velocity;
+  const Vec2 g = dv - (b1.radius * b1.omega + b2.radius * b2.omega) * t;
+  // The spin term is along t, so g.n is dv.n exactly; taken from g, it would carry the
   // rounding of the spin speed (~1e-17 of R omega), which the lift's restitution (up to ~1e19
   // for a disk at rest on a sleeper, see lifted_restitution) turned into launches of 100 m/s.
-  const double gn = (b1.velocity - b2.velocity).dot(n);
+  const double gn = dv.dot(n);
   const double gt = g.dot(t);
 
   CollisionResult result{Vec2::Zero(), false, 0.0};
