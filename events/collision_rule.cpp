@@ -75,4 +75,18 @@ CollisionResult collide(const CollisionRule& rule, const Vec2& n, Body& b1, Body
   return result;
 }
 
+double kinetic_energy(const Body& b) {
+  if (!(b.inv_mass > 0.0)) return 0.0;
+  const double rotational = b.inv_inertia > 0.0 ? 0.5 * b.omega * b.omega / b.inv_inertia : 0.0;
+  return 0.5 * b.velocity.squaredNorm() / b.inv_mass + rotational;
+}
+
+double energy_gain_beyond_restitution(double restitution, double approach, double inv_mass,
+                                      double before, double after) {
+  const double lifted = restitution * approach;  // e approach: finite where e^2 may not be
+  const double allowance =
+      restitution > 1.0 ? 0.5 / inv_mass * (lifted * lifted - approach * approach) : 0.0;
+  return after - before - allowance;
+}
+
 }  // namespace clogsim

@@ -71,4 +71,17 @@ void validate(const CollisionRule& rule);
 /// here (see validate()).
 CollisionResult collide(const CollisionRule& rule, const Vec2& n, Body& b1, Body& b2);
 
+/// Kinetic energy, translational plus rotational, of a body of finite mass [J]; 0 for a wall
+/// (inv_mass = 0) and no rotational part without inertia (inv_inertia = 0).
+double kinetic_energy(const Body& b);
+
+/// The energy that a collision added beyond what its restitution e allows [J], from the kinetic
+/// energies of the two bodies before and after it, the normal approach speed and
+/// inv_mass = 1/m1 + 1/m2. By the energy balance above, Walton's rule with e <= 1 adds nothing, so
+/// the result is after - before; with e > 1 (the event-driven engine's lift) the normal mode gains
+/// (mu_m / 2)(e^2 - 1) approach^2 and the tangential mode still only loses, so that much is
+/// subtracted. Up to round-off, a correct rule gives a result <= 0.
+double energy_gain_beyond_restitution(double restitution, double approach, double inv_mass,
+                                      double before, double after);
+
 }  // namespace clogsim

@@ -113,7 +113,8 @@ nlohmann::json EdmdEngine::save_state() const {
           {"executed", executed},
           {"other_counters",
            {stale_, rejected_, predictions_, sleeps_, wakes_, lifts_, elastic_tc_, kicks_, nudges_,
-            jams_, forced_sleeps_}}};
+            jams_, forced_sleeps_}},
+          {"energy_audit", {energy_gains_, largest_energy_gain_}}};
 }
 
 void EdmdEngine::restore_state(const nlohmann::json& s) {
@@ -190,6 +191,14 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
                              &wakes_,  &lifts_,    &elastic_tc_,   &kicks_,
                              &nudges_, &jams_,     &forced_sleeps_};
     for (std::size_t k = 0; k < std::size(counters); ++k) *counters[k] = c.at(k).get<long long>();
+    // Checkpoints from before the energy audit (1fad59e and earlier) have none: it counts from
+    // the resumption on.
+    energy_gains_ = 0;
+    largest_energy_gain_ = 0.0;
+    if (s.contains("energy_audit")) {
+      energy_gains_ = s.at("energy_audit").at(0).get<long long>();
+      largest_energy_gain_ = s.at("energy_audit").at(1).get<double>();
+    }
   } catch (const nlohmann::json::exception& e) {
     refuse(std::string("the state is incomplete or malformed: ") + e.what());
   }

@@ -89,7 +89,8 @@
 // translational kinetic energy integrated exactly along every flight over [0, time()], so that
 // P A = <KE> + virial / (2 T) in 2D (core/scene_io.cpp).
 //
-// Validate mode (edmd.validate) scans for overlaps after every event; see check_overlaps.
+// Validate mode (edmd.validate) scans for overlaps after every event (see check_overlaps) and
+// makes the energy audit of every collision fatal (see audit_energy; counted in any mode).
 // Periodic boxes wrap disks at cell crossings and use the minimum image; walls are not imaged.
 //
 // Files: this one holds prediction, the event loop, collisions, the lift and the guards;
@@ -118,6 +119,7 @@ namespace {
 
 constexpr double kRecheckGap = 1e-8;        // accepted gap at execution / smaller radius
 constexpr double kOverlapTolerance = 1e-9;  // validate mode / smaller radius
+constexpr double kEnergyTolerance = 1e-9;   // energy audit / energies of the collision
 
 // A contact-time kernel broke its contract (geometry/contact_time.hpp: never negative, never NaN).
 // Out of line, so that the checks in predict() stay small.
@@ -537,7 +539,10 @@ void EdmdEngine::collide_disks(int i, int j) {
     Body b1{a.vel, a.omega, a.inv_mass, a.inv_inertia, a.radius};
     Body b2{immovable ? Vec2::Zero() : b.vel, immovable ? 0.0 : b.omega,
             immovable ? 0.0 : b.inv_mass, immovable ? 0.0 : b.inv_inertia, b.radius};
+    const double before = kinetic_energy(b1) + kinetic_energy(b2);
     collide(rule, n, b1, b2);
+    audit_energy(i, immovable ? -1 : j, e, -u, b1.inv_mass + b2.inv_mass, before,
+                 kinetic_energy(b1) + kinetic_energy(b2));
     a.vel = b1.velocity;
     a.omega = b1.omega;
     if (!immovable) {
@@ -587,7 +592,9 @@ void EdmdEngine::collide_wall(int i, EventKind kind, int index) {
     const CollisionRule rule{e, material_.friction, material_.tangential_restitution};
     Body b1{a.vel, a.omega, a.inv_mass, a.inv_inertia, a.radius};
     Body wall{Vec2::Zero(), 0.0, 0.0, 0.0, 0.0};
+    const double before = kinetic_energy(b1);
     collide(rule, n, b1, wall);
+    audit_energy(i, -1, e, approach, b1.inv_mass, before, kinetic_energy(b1));
     a.vel = b1.velocity;
     a.omega = b1.omega;
     record_lift(i, n, approach, e);
@@ -670,6 +677,30 @@ void EdmdEngine::finish_immovable_contact(int i, const Vec2& n) {
 
 // ------------------------------------------------------------------------------------------------
 // Guards and checks
+
+// The energy audit of one application of Walton's rule (disk i with disk j, or with an immovable
+// body for j = -1; restitution e, normal approach speed `approach`, inv_mass = 1/m_1 + 1/m_2;
+// kinetic energies `before` and `after`). A gain beyond what e allows
+// (energy_gain_beyond_restitution) by more than kEnergyTolerance of the energies involved means
+// the rule launched the disks, as the lift's defect repaired at 88d95df did (up to 129 m/s into a
+// disk at rest): it is counted ("energy_gains", "largest_energy_gain" in counters()) and, in
+// validate mode, fatal. Non-finite energies count too.
+void EdmdEngine::audit_energy(int i, int j, double restitution, double approach, double inv_mass,
+                              double before, double after) {
+  const double gain =
+      energy_gain_beyond_restitution(restitution, approach, inv_mass, before, after);
+  if (std::isfinite(after) && gain <= kEnergyTolerance * std::max(before, after)) return;
+  ++energy_gains_;
+  if (std::isfinite(gain)) largest_energy_gain_ = std::max(largest_energy_gain_, gain);
+  if (!settings_.validate) return;
+  throw std::logic_error(
+      "EdmdEngine (validate): the collision rule added " + fmt(gain) +
+      " J of kinetic energy beyond what its restitution allows (before: " + fmt(before) +
+      " J, after: " + fmt(after) + " J) in the collision of disk " + std::to_string(i) +
+      (j >= 0 ? " with disk " + std::to_string(j) : std::string(" with an immovable body")) +
+      " at t = " + fmt(time_) + " (restitution " + fmt(restitution) + ", approach " +
+      fmt(approach) + " m/s).");
+}
 
 void EdmdEngine::stall_guard(const Event& ev) {
   if (ev.time > stall_mark_ + settings_.stall_time) {

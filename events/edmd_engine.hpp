@@ -141,6 +141,8 @@ class EdmdEngine final : public Engine {
   double lifted_restitution(int i, const Vec2& n, double approach) const;
   void record_lift(int i, const Vec2& n, double approach, double e);
   void finish_immovable_contact(int i, const Vec2& n);
+  void audit_energy(int i, int j, double restitution, double approach, double inv_mass,
+                    double before, double after);
   bool jammed(Disk& d);
   void fall_asleep(int i);
   void force_sleep(int i);
@@ -201,6 +203,8 @@ class EdmdEngine final : public Engine {
   std::array<long long, kNumEventKinds> executed_{};
   long long stale_ = 0, rejected_ = 0, predictions_ = 0, sleeps_ = 0, wakes_ = 0, lifts_ = 0,
             elastic_tc_ = 0, kicks_ = 0, nudges_ = 0, jams_ = 0, forced_sleeps_ = 0;
+  long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
+  double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };
 
 }  // namespace clogsim

@@ -132,6 +132,8 @@ nlohmann::json EdmdEngine::counters() const {
           {"nudges", nudges_},
           {"jams", jams_},
           {"forced_sleeps", forced_sleeps_},
+          {"energy_gains", energy_gains_},
+          {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},
           {"virial", virial_},
           {"kinetic_time_integral", kinetic_integral}};

@@ -136,6 +136,14 @@ int run_command(const std::vector<std::string>& args) {
                  "deepest overlap %.3g of the smaller radius (summary.json \"integrity\")\n",
                  s["engine"].get<std::string>().c_str(), integrity["escapes"].get<long>(),
                  integrity["max_outside"].get<int>(), integrity["max_overlap"].get<double>());
+  const auto& counters = s["counters"];
+  if (counters.contains("energy_gains") && counters["energy_gains"].get<long long>() > 0)
+    std::fprintf(stderr,
+                 "clogsim run: warning: the collision rule added kinetic energy beyond its "
+                 "restitution in %lld collisions (largest %.3g J; summary.json counters "
+                 "\"energy_gains\"): a defect of the engine, please report it\n",
+                 counters["energy_gains"].get<long long>(),
+                 counters["largest_energy_gain"].get<double>());
   return s["interrupted"].get<bool>() ? 130 : 0;
 }
 

@@ -372,5 +372,63 @@ TEST(CollisionRule, HugeRestitutionOfTheLiftGivesTheAskedSpeedWhateverTheSpin) {
   EXPECT_GT(cases, 100);
 }
 
+TEST(CollisionRule, KineticEnergyCountsTranslationAndSpin) {
+  const Body d = uniform_disk(0.065, Vec2(0.3, -0.4), 2.0);
+  EXPECT_NEAR(kinetic_energy(d), energy(d), 1e-15 * energy(d));
+  const Body spin_only = uniform_disk(0.065, Vec2::Zero(), 2.0);
+  EXPECT_NEAR(kinetic_energy(spin_only), 0.25 * mass(spin_only) * 0.065 * 0.065 * 4.0, 1e-18);
+  EXPECT_EQ(kinetic_energy(wall()), 0.0);
+}
+
+// The energy audit of the event-driven engine: the rule, with e in [0, 1] or with the lift's
+// huge e, never adds energy beyond what e allows (up to round-off, 1e-9 relative as in the
+// engine); a launch of delta along n after a lift adds m (v_min delta + delta^2 / 2) to the gain.
+// (The audit sees a net gain: a launch smaller than the collision's frictional loss passes.)
+TEST(CollisionRule, GainBeyondRestitutionIsRoundOffForTheRuleAndAllOfALaunch) {
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 2000; ++i) {
+    RandomPair p = random_pair(rng);
+    const CollisionRule rule = random_rule(rng);
+    const double approach = -(p.b1.velocity - p.b2.velocity).dot(p.n);
+    const double before = kinetic_energy(p.b1) + kinetic_energy(p.b2);
+    collide(rule, p.n, p.b1, p.b2);
+    const double after = kinetic_energy(p.b1) + kinetic_energy(p.b2);
+    EXPECT_LE(energy_gain_beyond_restitution(rule.restitution, approach,
+                                             p.b1.inv_mass + p.b2.inv_mass, before, after),
+              1e-12 * before)
+        << "case " << i;
+  }
+  // Lifts: a slow, spinning disk barely approaching a wall or a sleeper, leaving at v_min.
+  const double v_min = 8.6e-4;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 500; ++k) {
+    const double angle = 2.0 * kPi * u(rng);
+    const Vec2 n(std::cos(angle), std::sin(angle));
+    const double approach = std::pow(10.0, -22.0 + 19.0 * u(rng));  // 1e-22 to 1e-3 m/s
+    Body disk = uniform_disk(0.065, 1e-3 * u(rng) * perp(n) - approach * n, 2.0 * u(rng) - 1.0);
+    Body other = wall();
+    const double e = std::max(0.1, v_min / (-disk.velocity.dot(n)));
+    const double before = kinetic_energy(disk);
+    const double asked = -disk.velocity.dot(n);
+    collide(CollisionRule{e, 0.5, 0.0}, n, disk, other);
+    const double after = kinetic_energy(disk);
+    EXPECT_LE(energy_gain_beyond_restitution(e, asked, disk.inv_mass, before, after),
+              1e-9 * std::max(before, after))
+        << "k = " << k << ", e = " << e;
+    if (e > 1.0) {  // a launch on top of the lift: its energy is added to the gain
+      const double delta = 1e-6, out = disk.velocity.dot(n);
+      EXPECT_NEAR(out, v_min, 1e-9 * v_min) << "k = " << k;
+      Body launched = disk;
+      launched.velocity += delta * n;
+      const double extra = energy_gain_beyond_restitution(e, asked, disk.inv_mass, before,
+                                                          kinetic_energy(launched)) -
+                           energy_gain_beyond_restitution(e, asked, disk.inv_mass, before, after);
+      const double m = mass(disk);
+      EXPECT_NEAR(extra, m * (out * delta + 0.5 * delta * delta), 1e-6 * m * out * delta)
+          << "k = " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace clogsim

@@ -105,5 +105,23 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   EXPECT_EQ(fresh.save_state(), before);
 }
 
+// A checkpoint written before the energy audit existed (no "energy_audit") is continued, with the
+// audit counting from the resumption; the events are the same.
+TEST(EdmdCheckpoint, StateFromBeforeTheEnergyAuditIsContinued) {
+  const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
+  EdmdSettings set;
+  EdmdEngine eng(s, set);
+  eng.advance(0.3);
+  nlohmann::json old = eng.save_state();
+  ASSERT_TRUE(old.contains("energy_audit"));
+  old.erase("energy_audit");
+  EdmdEngine resumed(s, set);
+  resumed.restore_state(old);
+  EXPECT_EQ(resumed.counters()["energy_gains"].get<long long>(), 0);
+  eng.advance(0.6);
+  resumed.advance(0.6);
+  EXPECT_EQ(resumed.save_state(), eng.save_state());
+}
+
 }  // namespace
 }  // namespace clogsim

@@ -114,6 +114,9 @@ TEST(EdmdPacking, KickedPackingEventRate) {
       n, rate, wall / sim, double(asleep_at_next_kick) / kicks, n, eng.counters().dump().c_str());
   EXPECT_LT(rate, 1e7);
   EXPECT_GT(asleep_at_next_kick, kicks * n * 9 / 10);
+  // Lifts happened, and no collision added energy beyond its restitution (the energy audit).
+  EXPECT_GT(eng.counters()["lifts"].get<long long>(), 1000);
+  EXPECT_EQ(eng.counters()["energy_gains"].get<long long>(), 0);
 }
 
 // The same scene twice: identical counters, bit-identical final states.
