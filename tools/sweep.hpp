@@ -129,6 +129,9 @@ struct RealizationStatus {
   double duration = std::nan("");  ///< the sweep's run.duration [s]
   long exits_original = -1, exits_added = -1, arches = -1;
   double q = std::nan(""), q_tilde = std::nan(""), wall = std::nan(""), events = std::nan("");
+  /// The event-driven engine's energy audit so far (summary.json counters "energy_gains"):
+  /// collisions that added energy; -1 where the summary has none (Box2D, or older binaries).
+  long long energy_gains = -1;
 };
 /// Every realization of the plan, in canonical order, as its folder in DIR stands. Reads only.
 std::vector<RealizationStatus> sweep_status(const SweepPlan& plan,

@@ -69,6 +69,8 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
         s.arches = j.at("arches_removed").get<long>();
         s.wall = j.at("wall_seconds").get<double>();
         if (const long long n = event_count(j); n >= 0) s.events = double(n);
+        if (j.contains("counters") && j["counters"].contains("energy_gains"))
+          s.energy_gains = j["counters"]["energy_gains"].get<long long>();
       } catch (const std::exception&) {
         s.reached = std::numeric_limits<double>::quiet_NaN();
       }
@@ -138,7 +140,24 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
     out += "; the rest needs about " + number(rest / 3600.0, "%.3g") +
            " core-hours at the pace so far (the mean wall time per simulated second of the "
            "finished realizations, or of the partial ones if none has finished)";
-  return out + ".\n";
+  out += ".\n";
+  // The energy audit, where the summaries have it: a flagged collision is an engine defect.
+  int audited = 0;
+  std::string flagged;
+  for (const auto& r : rows) {
+    if (r.energy_gains < 0) continue;
+    ++audited;
+    if (r.energy_gains > 0)
+      flagged +=
+          (flagged.empty() ? "" : ", ") + r.name + " (" + std::to_string(r.energy_gains) + ")";
+  }
+  if (audited > 0)
+    out += "Energy audit (summary.json counters \"energy_gains\"), in the " +
+           std::to_string(audited) + " realizations that record it: " +
+           (flagged.empty() ? std::string("no collision added energy")
+                            : "collisions that added energy in " + flagged + ": an engine defect") +
+           ".\n";
+  return out;
 }
 
 }  // namespace clogsim

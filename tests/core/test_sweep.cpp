@@ -403,6 +403,23 @@ TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
       << table;
   EXPECT_NE(table.find("3 of 6 realizations done; 90 wall seconds"), std::string::npos) << table;
   EXPECT_NE(table.find("about 0.0153 core-hours"), std::string::npos) << table;  // 55 s
+  // Box2D summaries have no energy audit, so the table says nothing of it; event-driven ones
+  // (edited in here) name the realizations whose collisions added energy.
+  EXPECT_EQ(table.find("Energy audit"), std::string::npos) << table;
+  edit_summary("box2d_r0.4_chi0_0", [](nlohmann::json& j) { j["counters"]["energy_gains"] = 0; });
+  edit_summary("box2d_r0.4_chi0_2", [](nlohmann::json& j) { j["counters"]["energy_gains"] = 3; });
+  rows = sweep_status(*plan, out);
+  EXPECT_EQ(rows[0].energy_gains, 0);
+  EXPECT_EQ(rows[2].energy_gains, 3);
+  EXPECT_EQ(rows[5].energy_gains, -1);
+  EXPECT_NE(status_table(rows).find("in the 2 realizations that record it: collisions that added "
+                                    "energy in box2d_r0.4_chi0_2 (3): an engine defect."),
+            std::string::npos)
+      << status_table(rows);
+  edit_summary("box2d_r0.4_chi0_2", [](nlohmann::json& j) { j["counters"]["energy_gains"] = 0; });
+  EXPECT_NE(status_table(sweep_status(*plan, out))
+                .find("in the 2 realizations that record it: no collision added energy."),
+            std::string::npos);
   // No partial with a pace and nothing finished: the cost is unknown, and said so.
   EXPECT_TRUE(std::isnan(remaining_core_seconds({})));
   // Through the command line; a folder that is not a sweep is refused.
