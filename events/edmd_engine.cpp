@@ -637,7 +637,10 @@ double EdmdEngine::lifted_restitution(int i, const Vec2& n, double approach) con
   const double v_min = lift_min_speed(n);
   if (v_min <= 0.0 || disks_[i].last_lift == time_ || !(approach > 0.0) || e * approach >= v_min)
     return e;
-  return v_min / approach;
+  // Below ~5e-312 m/s of approach the quotient overflows to infinity (and the rule would give NaN
+  // velocities): keep the material's e, and finish_immovable_contact adds the lift instead.
+  const double lifted = v_min / approach;
+  return std::isfinite(lifted) ? lifted : e;
 }
 
 // After a collision of disk i with an immovable body: a lift made by the rule (e above the
@@ -684,7 +687,7 @@ void EdmdEngine::finish_immovable_contact(int i, const Vec2& n) {
 // (energy_gain_beyond_restitution) by more than kEnergyTolerance of the energies involved means
 // the rule launched the disks, as the lift's defect repaired at 88d95df did (up to 129 m/s into a
 // disk at rest): it is counted ("energy_gains", "largest_energy_gain" in counters()) and, in
-// validate mode, fatal. Non-finite energies count too.
+// validate mode, fatal. A non-finite energy after it is fatal in any mode.
 void EdmdEngine::audit_energy(int i, int j, double restitution, double approach, double inv_mass,
                               double before, double after) {
   const double gain =
@@ -692,9 +695,12 @@ void EdmdEngine::audit_energy(int i, int j, double restitution, double approach,
   if (std::isfinite(after) && gain <= kEnergyTolerance * std::max(before, after)) return;
   ++energy_gains_;
   if (std::isfinite(gain)) largest_energy_gain_ = std::max(largest_energy_gain_, gain);
-  if (!settings_.validate) return;
+  // A non-finite velocity cannot be continued (the disk would drop out of every prediction
+  // unseen): fatal in any mode.
+  if (!settings_.validate && std::isfinite(after)) return;
   throw std::logic_error(
-      "EdmdEngine (validate): the collision rule added " + fmt(gain) +
+      std::string(settings_.validate ? "EdmdEngine (validate)" : "EdmdEngine") +
+      ": the collision rule added " + fmt(gain) +
       " J of kinetic energy beyond what its restitution allows (before: " + fmt(before) +
       " J, after: " + fmt(after) + " J) in the collision of disk " + std::to_string(i) +
       (j >= 0 ? " with disk " + std::to_string(j) : std::string(" with an immovable body")) +

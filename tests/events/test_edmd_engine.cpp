@@ -106,6 +106,26 @@ TEST(EdmdEngine, RestingDiskSleepsAndStaysPut) {
   EXPECT_LE(eng.counters()["events_total"].get<long long>(), 2);
 }
 
+// A disk touching the floor with a subnormal approach speed (1e-320 m/s): the lift's restitution
+// v_min / approach would overflow to infinity and the rule give NaN; the disk must leave with the
+// lift's speed instead, its energy finite, and the audit flag nothing.
+TEST(EdmdEngine, LiftFromAVanishingApproachStaysFinite) {
+  Scene s = box_scene(1.0, 1.0);
+  add_disk(s, kRo, Vec2(0.3, kRo), Vec2(0.0, -1e-320));
+  EdmdSettings set = validating();
+  set.sleep_speed = 0.0;  // keep it awake, hopping on the lift
+  EdmdEngine eng(s, set);
+  eng.advance(1e-5);  // one collision, then part of the hop (~2e-4 s)
+  EXPECT_EQ(events_of(eng, "disk-wall"), 1);
+  EXPECT_EQ(eng.counters()["lifts"].get<long long>(), 1);
+  EXPECT_EQ(eng.counters()["energy_gains"].get<long long>(), 0);
+  const DiskState d = eng.state(0);
+  ASSERT_TRUE(std::isfinite(d.velocity.y()));
+  EXPECT_NEAR(d.velocity.y(), set.lift_speed - kG * 1e-5, 1e-12);
+  EXPECT_EQ(d.velocity.x(), 0.0);
+  EXPECT_NEAR(d.position.y(), kRo + set.lift_speed * 1e-5 - 0.5 * kG * 1e-10, 1e-15);
+}
+
 // A disk on an incline (friction 0.5 > tan(theta)/3) rolls without slipping: a = (2/3) g
 // sin(theta). The engine has no sustained contact: the disk chatters down the slope with period ~tc
 // (the lift of edmd_engine.cpp), and the mean acceleration follows.
