@@ -153,7 +153,8 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
   }
   if (audited > 0)
     out += "Energy audit (summary.json counters \"energy_gains\"), in the " +
-           std::to_string(audited) + " realizations that record it: " +
+           std::to_string(audited) +
+           (audited == 1 ? " realization that records it: " : " realizations that record it: ") +
            (flagged.empty() ? std::string("no collision added energy")
                             : "collisions that added energy in " + flagged + ": an engine defect") +
            ".\n";
