@@ -26,6 +26,7 @@ LABELS = [
     ("gap1e-5", "`contact_gap` = 1e-5 (x 10)"),
     ("gap1e-7", "`contact_gap` = 1e-7 (/ 10)"),
     ("group26", "`sleep_group` = 26 (/ 10)"),
+    ("repaired", "defaults, the engine with the lift repaired (88d95df; run by 833e172)"),
 ]
 
 
