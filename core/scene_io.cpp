@@ -440,7 +440,7 @@ void validate_scene(const Scene& scene, const std::string& source) {
     if (!finite(scene.walls[w].segment.a) || !finite(scene.walls[w].segment.b))
       fail("wall " + std::to_string(w) + " has a non-finite end point");
 
-  double max_radius = 0.0;
+  double max_radius = 0.0, min_radius = INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
     const DiskProperties& p = scene.disks[i];
     const DiskState& s = scene.initial[i];
@@ -454,6 +454,12 @@ void validate_scene(const Scene& scene, const std::string& source) {
     if (!finite(s.position) || !finite(s.velocity) || !std::isfinite(s.angle) ||
         !std::isfinite(s.omega))
       fail(who + " has a non-finite position, velocity, angle or omega");
+    // Beyond the speed of light a state is not physical, and the squares of such speeds come
+    // near the range of doubles, where contact times overflow and disks pass through walls.
+    constexpr double kLight = 299792458.0;
+    if (s.velocity.norm() >= kLight || std::abs(s.omega) * p.radius >= kLight)
+      fail(who + " moves at " + fmt(s.velocity.norm()) + " m/s with a rim speed of " +
+           fmt(std::abs(s.omega) * p.radius) + " m/s: faster than light");
     if (scene.periodic) {
       const Vec2 box = *scene.periodic;
       if (!(s.position.x() >= 0.0 && s.position.x() < box.x() && s.position.y() >= 0.0 &&
@@ -465,8 +471,28 @@ void validate_scene(const Scene& scene, const std::string& source) {
              fmt(box.x()) + " x " + fmt(box.y()) + " and would overlap its own image");
     }
     max_radius = std::max(max_radius, p.radius);
+    min_radius = std::min(min_radius, p.radius);
   }
   if (n == 0) return;
+
+  // Contacts are resolved to 1e-9 of the smaller radius (the validate mode's tolerance) and a
+  // coordinate x carries a round-off of about 1e-16 x, so beyond 1e6 smallest radii from the
+  // origin the geometry is no longer exact to that tolerance; far enough out the squares overflow
+  // (a wall from x = -1e200 to 1e200 let a disk fall through it).
+  const double reach = 1e6 * min_radius;
+  const auto refuse_far = [&](const Vec2& v, const std::string& what) {
+    if (std::abs(v.x()) <= reach && std::abs(v.y()) <= reach) return;
+    fail(what + " lies more than " + fmt(reach) +
+         " m (1e6 times the smallest radius) from the origin, beyond the range in which contacts "
+         "are resolved to round-off; move the origin or rescale the scene");
+  };
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    refuse_far(scene.walls[w].segment.a, "an end of wall " + std::to_string(w));
+    refuse_far(scene.walls[w].segment.b, "an end of wall " + std::to_string(w));
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    refuse_far(scene.initial[i].position, "disk " + std::to_string(i));
+  if (scene.periodic) refuse_far(*scene.periodic, "a corner of the periodic box");
 
   const CellGrid grid(scene, 2.0 * max_radius * (1.0 + 1e-9));
   for (std::size_t i = 0; i < n; ++i) {

@@ -105,6 +105,18 @@ int simulate_command(const std::vector<std::string>& args) {
                                " engine made no progress at t = " + std::to_string(before) + " s");
   }
 
+  // A state beyond the range of doubles (a disk in free fall for 1e160 s) is not a result.
+  for (int i = 0; i < static_cast<int>(scene.disks.size()); ++i) {
+    const DiskState d = engine->state(i);
+    if (!(std::isfinite(d.position.x()) && std::isfinite(d.position.y()) &&
+          std::isfinite(d.velocity.x()) && std::isfinite(d.velocity.y()) &&
+          std::isfinite(d.angle) && std::isfinite(d.omega)))
+      throw std::runtime_error(
+          "clogsim simulate: disk " + std::to_string(i) + " has left the " +
+          "range of floating-point numbers by t = " + std::to_string(engine->time()) +
+          " s (a non-finite position, velocity, angle or spin); nothing "
+          "was written");
+  }
   const nlohmann::json result = scene_result_json(scene, *engine);
   const std::string text = result.dump(2) + "\n";
   if (out.empty()) {

@@ -231,6 +231,33 @@ TEST(SceneRefused, NonFiniteNumbers) {
   EXPECT_REFUSED(refusal_of_text(text), "s.json: invalid JSON: number overflow parsing '1e400'");
 }
 
+// States beyond what the arithmetic can resolve: faster than light (a disk at 1e200 m/s fell
+// through a floor unseen), or farther than 1e6 smallest radii from the origin (a wall from
+// x = -1e200 to 1e200 let a disk fall through it).
+TEST(SceneRefused, FasterThanLightOrTooFarFromTheOrigin) {
+  json j = base_scene();
+  j["disks"][1]["vx"] = 0;
+  j["disks"][1]["vy"] = -3e8;
+  EXPECT_REFUSED(refusal_of(j), "s.json: disk 1 moves at 3e+08 m/s");
+  EXPECT_REFUSED(refusal_of(j), "faster than light");
+  j["disks"][1]["vy"] = -2.9e8;  // slower than light: accepted
+  EXPECT_EQ(refusal_of(j), "ACCEPTED");
+  j = base_scene();
+  j["disks"][0]["omega"] = 5e9;  // rim speed 3.25e8 m/s
+  EXPECT_REFUSED(refusal_of(j), "faster than light");
+  // The smallest radius is 0.026 m: 26 km is the reach.
+  j = base_scene();
+  j["walls"][0]["a"] = {-1e200, 0};
+  EXPECT_REFUSED(refusal_of(j),
+                 "s.json: an end of wall 0 lies more than 26000 m (1e6 times the "
+                 "smallest radius) from the origin");
+  j["walls"][0]["a"] = {-25999, 0};
+  EXPECT_EQ(refusal_of(j), "ACCEPTED");
+  j = base_scene();
+  j["disks"][2]["y"] = 26001;
+  EXPECT_REFUSED(refusal_of(j), "s.json: disk 2 lies more than 26000 m");
+}
+
 TEST(SceneRefused, NonPositiveRadiusOrMass) {
   json j = base_scene();
   j["disks"][0]["radius"] = 0;
@@ -537,6 +564,27 @@ TEST(SceneCli, BadInputIsRefused) {
   const std::string periodic = scene_file("clogsim_scene_cli_p.json", periodic_scene()).string();
   EXPECT_REFUSED(cli_refusal({periodic, "--until", "1", "--engine", "box2d"}),
                  "a periodic scene needs --engine edmd");
+}
+
+// A disk in free fall (no floor under it) for 1e160 s falls 5e320 m, beyond the doubles: the
+// command fails and writes nothing, rather than a state of nulls.
+TEST(SceneCli, AStateBeyondTheRangeOfDoublesIsNotWritten) {
+  json j = floor_scene();
+  j["walls"] = json::array();
+  const std::string in = scene_file("clogsim_scene_overflow.json", j).string();
+  const fs::path out = fs::temp_directory_path() / "clogsim_scene_overflow_out.json";
+  fs::remove(out);
+  testing::internal::CaptureStdout();
+  try {
+    simulate_command({in, "--until", "1e160", "--out", out.string()});
+    ADD_FAILURE() << "wrote an overflowed state";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("disk 0 has left the range of floating-point numbers"),
+              std::string::npos)
+        << e.what();
+  }
+  testing::internal::GetCapturedStdout();
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // ------------------------------------------------------------------------------------------------
