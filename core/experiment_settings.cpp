@@ -1,5 +1,6 @@
 #include "core/experiment_settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -76,6 +77,18 @@ void ExperimentSettings::validate() const {
   if (silo.hopper_height >= silo.total_height) {
     os << "silo.hopper_height = " << silo.hopper_height
        << " m must be below silo.total_height = " << silo.total_height << " m";
+    throw SettingsError(os.str());
+  }
+  // The engines resolve contacts to 1e-9 of the smaller radius: the container must lie within
+  // 1e6 of the smallest radius (validate_scene), which bounds r from below.
+  const double smallest = mixing_ratio > 0.0 ? size_ratio * original_radius : original_radius;
+  const double extent = std::max(silo.total_height, 0.5 * silo.width);
+  if (1e6 * smallest < extent) {
+    os << "experiment.size_ratio = " << size_ratio << ": disks of radius " << smallest
+       << " m in a container of " << extent << " m are beyond the resolution of the engines (the"
+       << " container must lie within 1e6 smallest radii: r must be at least "
+       << extent / (1e6 * original_radius)
+       << " with experiment.original_radius = " << original_radius << " m)";
     throw SettingsError(os.str());
   }
   if (2.0 * rmax * (1.0 + deposit_gap) > silo.width) {

@@ -40,6 +40,10 @@ TEST(BadInput, SizeRatioOutsideZeroOne) {
   expect_refused({"--r", "0"}, "experiment.size_ratio = 0 is outside the allowed range (0, 1]");
   expect_refused({"--r", "1.2"}, "experiment.size_ratio = 1.2 is outside the allowed range (0, 1]");
   expect_refused({"--r", "-0.3"}, "outside the allowed range (0, 1]");
+  // Small disks below 1e-6 of the container (6.36 m high): beyond the engines' resolution.
+  expect_refused({"--r", "1e-5", "--chi", "0.4"},
+                 "experiment.size_ratio = 1e-05: disks of radius 6.5e-07 m in a container of "
+                 "6.36 m are beyond the resolution of the engines");
 }
 
 TEST(BadInput, MixingRatioOutsideZeroOne) {
