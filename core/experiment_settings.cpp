@@ -9,6 +9,9 @@ namespace clogsim {
 void ExperimentSettings::describe(SettingsRegistry& r) {
   using R = SettingsRegistry::Range;
   constexpr double kHuge = 1e9;
+  // Below a microsecond the kick and clog clocks stop advancing time in practice (at 1e-300 s
+  // they never do: t + period == t), and the run hangs.
+  constexpr double kShortest = 1e-6;
   r.add("experiment.n_disks", &n_disks, "number of disks N = N_o + N_a", 1, 100000);
   r.add("experiment.size_ratio", &size_ratio, "", "size ratio r = r_a / r_o", R{0.0, 1.0, true});
   r.add("experiment.mixing_ratio", &mixing_ratio, "", "mixing ratio chi = N_a / N",
@@ -31,7 +34,7 @@ void ExperimentSettings::describe(SettingsRegistry& r) {
   r.add("material.tangential_restitution", &material.tangential_restitution, "",
         "Walton's tangential restitution beta_0 of sticking contacts (event-driven engine)",
         R{-1.0, 1.0});
-  r.add("experiment.kick_period", &kick_period, "s", "time between kicks", R{0.0, kHuge, true});
+  r.add("experiment.kick_period", &kick_period, "s", "time between kicks", R{kShortest, kHuge});
   r.add("experiment.kick_max_impulse", &kick_max_impulse, "N s",
         "largest kick impulse (magnitudes are uniform in [0, this])", R{0.0, kHuge});
   r.add("experiment.global_kick", &global_kick, "add one global kick, the same for all disks");
@@ -39,7 +42,7 @@ void ExperimentSettings::describe(SettingsRegistry& r) {
         "the global kick is the same velocity change for all disks (that of an original disk), "
         "not the same impulse");
   r.add("experiment.clog_time", &clog_time, "s",
-        "after this long without an exit the blocking arch is removed", R{0.0, kHuge, true});
+        "after this long without an exit the blocking arch is removed", R{kShortest, kHuge});
   r.add("experiment.settle_time", &settle_time, "s",
         "settling time of the deposit before the aperture opens", R{0.0, kHuge});
   r.add("experiment.deposit_gap", &deposit_gap, "",

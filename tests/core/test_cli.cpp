@@ -66,6 +66,14 @@ TEST(BadInput, UnknownKeysSuggestTheNearestName) {
   expect_refused({"--set", "no_equals_sign"}, "is not of the form section.key=value");
 }
 
+// Kick and clog clocks below a microsecond would hang the run (at 1e-300 s, t + period == t).
+TEST(BadInput, KickPeriodAndClogTimeBelowAMicrosecond) {
+  expect_refused({"--set", "experiment.kick_period=1e-300"},
+                 "experiment.kick_period = 1e-300 is outside the allowed range [1e-06, 1e+09] s");
+  expect_refused({"--set", "experiment.clog_time=1e-7"},
+                 "experiment.clog_time = 1e-7 is outside the allowed range [1e-06, 1e+09] s");
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");
