@@ -74,6 +74,12 @@ TEST(BadInput, KickPeriodAndClogTimeBelowAMicrosecond) {
                  "experiment.clog_time = 1e-7 is outside the allowed range [1e-06, 1e+09] s");
 }
 
+// A Box2D step of 1e-300 s overflowed the step count: "simulated" 0.5 s in which nothing moved.
+TEST(BadInput, Box2DTimeStepBelowAMicrosecond) {
+  expect_refused({"--engine", "box2d", "--set", "box2d.time_step=1e-300"},
+                 "box2d.time_step = 1e-300 is outside the allowed range [1e-06, 1] s");
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");

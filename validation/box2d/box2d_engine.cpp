@@ -9,7 +9,10 @@ namespace clogsim {
 
 void Box2DSettings::describe(SettingsRegistry& r) {
   using R = SettingsRegistry::Range;
-  r.add("box2d.time_step", &time_step, "s", "time step", R{0.0, 1.0, true});
+  // Box2D steps in single precision: below a microsecond a step moves a disk at 1 m/s by less
+  // than the float spacing of metre-sized coordinates, and at 1e-300 s the step count overflowed
+  // and the disks did not move at all.
+  r.add("box2d.time_step", &time_step, "s", "time step", R{1e-6, 1.0});
   r.add("box2d.velocity_iterations", &velocity_iterations, "velocity iterations per step", 1, 1000);
   r.add("box2d.position_iterations", &position_iterations, "position iterations per step", 1, 1000);
   r.add("box2d.restitution_threshold", &restitution_threshold, "m/s",
