@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/scene_io.hpp"
+
 namespace clogsim {
 
 void ExperimentSettings::describe(SettingsRegistry& r) {
@@ -82,15 +84,16 @@ void ExperimentSettings::validate() const {
        << " m must be below silo.total_height = " << silo.total_height << " m";
     throw SettingsError(os.str());
   }
-  // The engines resolve contacts to 1e-9 of the smaller radius: the container must lie within
-  // 1e6 of the smallest radius (validate_scene), which bounds r from below.
+  // The container must lie within the engines' reach of the origin, kReachInSmallestRadii
+  // smallest radii (validate_scene, which would refuse it later with a scene's message): that
+  // bounds r from below.
   const double smallest = mixing_ratio > 0.0 ? size_ratio * original_radius : original_radius;
   const double extent = std::max(silo.total_height, 0.5 * silo.width);
-  if (1e6 * smallest < extent) {
+  if (kReachInSmallestRadii * smallest < extent) {
     os << "experiment.size_ratio = " << size_ratio << ": disks of radius " << smallest
        << " m in a container of " << extent << " m are beyond the resolution of the engines (the"
        << " container must lie within 1e6 smallest radii: r must be at least "
-       << extent / (1e6 * original_radius)
+       << extent / (kReachInSmallestRadii * original_radius)
        << " with experiment.original_radius = " << original_radius << " m)";
     throw SettingsError(os.str());
   }

@@ -475,11 +475,10 @@ void validate_scene(const Scene& scene, const std::string& source) {
   }
   if (n == 0) return;
 
-  // Contacts are resolved to 1e-9 of the smaller radius (the validate mode's tolerance) and a
-  // coordinate x carries a round-off of about 1e-16 x, so beyond 1e6 smallest radii from the
-  // origin the geometry is no longer exact to that tolerance; far enough out the squares overflow
-  // (a wall from x = -1e200 to 1e200 let a disk fall through it).
-  const double reach = 1e6 * min_radius;
+  // Beyond kReachInSmallestRadii from the origin the geometry is no longer exact to the contact
+  // tolerance; far enough out the squares overflow (a wall from x = -1e200 to 1e200 let a disk
+  // fall through it).
+  const double reach = kReachInSmallestRadii * min_radius;
   const auto refuse_far = [&](const Vec2& v, const std::string& what) {
     if (std::abs(v.x()) <= reach && std::abs(v.y()) <= reach) return;
     fail(what + " lies more than " + fmt(reach) +

@@ -64,9 +64,14 @@ Scene parse_scene(const std::string& text, const std::string& source = "scene");
 /// The scene in `file`; an unreadable file is refused.
 Scene read_scene(const std::filesystem::path& file);
 
+/// How far from the origin, in units of the smallest radius, a scene may reach: contacts are
+/// resolved to 1e-9 of the smaller radius and a coordinate x carries a round-off of ~1e-16 x.
+inline constexpr double kReachInSmallestRadii = 1e6;
+
 /// The checks that do not depend on the file format: sizes, finite numbers, radius and mass > 0,
-/// the material's ranges, the periodic box, overlaps (disk-disk, disk-wall). Throws SettingsError
-/// whose message starts with `source`.
+/// speeds below light's, coordinates within kReachInSmallestRadii, the material's ranges, the
+/// periodic box, overlaps (disk-disk, disk-wall). Throws SettingsError whose message starts with
+/// `source`.
 void validate_scene(const Scene& scene, const std::string& source = "scene");
 
 /// `scene` in the schema above, at its initial state (no run keys).

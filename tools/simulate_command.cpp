@@ -112,10 +112,9 @@ int simulate_command(const std::vector<std::string>& args) {
           std::isfinite(d.velocity.x()) && std::isfinite(d.velocity.y()) &&
           std::isfinite(d.angle) && std::isfinite(d.omega)))
       throw std::runtime_error(
-          "clogsim simulate: disk " + std::to_string(i) + " has left the " +
-          "range of floating-point numbers by t = " + std::to_string(engine->time()) +
-          " s (a non-finite position, velocity, angle or spin); nothing "
-          "was written");
+          "clogsim simulate: disk " + std::to_string(i) +
+          " has left the range of floating-point numbers by t = " + std::to_string(engine->time()) +
+          " s (a non-finite position, velocity, angle or spin); nothing was written");
   }
   const nlohmann::json result = scene_result_json(scene, *engine);
   const std::string text = result.dump(2) + "\n";
