@@ -456,8 +456,7 @@ void validate_scene(const Scene& scene, const std::string& source) {
       fail(who + " has a non-finite position, velocity, angle or omega");
     // Beyond the speed of light a state is not physical, and the squares of such speeds come
     // near the range of doubles, where contact times overflow and disks pass through walls.
-    constexpr double kLight = 299792458.0;
-    if (s.velocity.norm() >= kLight || std::abs(s.omega) * p.radius >= kLight)
+    if (s.velocity.norm() >= kSpeedOfLight || std::abs(s.omega) * p.radius >= kSpeedOfLight)
       fail(who + " moves at " + fmt(s.velocity.norm()) + " m/s with a rim speed of " +
            fmt(std::abs(s.omega) * p.radius) + " m/s: faster than light");
     if (scene.periodic) {

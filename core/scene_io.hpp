@@ -68,6 +68,10 @@ Scene read_scene(const std::filesystem::path& file);
 /// resolved to 1e-9 of the smaller radius and a coordinate x carries a round-off of ~1e-16 x.
 inline constexpr double kReachInSmallestRadii = 1e6;
 
+/// [m/s] No speed of a scene's disk, nor an engine's speed setting, may reach light's: beyond it a
+/// state is not physical, and squares of such speeds near the range of doubles.
+inline constexpr double kSpeedOfLight = 299792458.0;
+
 /// The checks that do not depend on the file format: sizes, finite numbers, radius and mass > 0,
 /// speeds below light's, coordinates within kReachInSmallestRadii, the material's ranges, the
 /// periodic box, overlaps (disk-disk, disk-wall). Throws SettingsError whose message starts with

@@ -698,14 +698,18 @@ void EdmdEngine::audit_energy(int i, int j, double restitution, double approach,
   // A non-finite velocity cannot be continued (the disk would drop out of every prediction
   // unseen): fatal in any mode.
   if (!settings_.validate && std::isfinite(after)) return;
-  throw std::logic_error(
-      std::string(settings_.validate ? "EdmdEngine (validate)" : "EdmdEngine") +
-      ": the collision rule added " + fmt(gain) +
-      " J of kinetic energy beyond what its restitution allows (before: " + fmt(before) +
-      " J, after: " + fmt(after) + " J) in the collision of disk " + std::to_string(i) +
+  const std::string collision =
+      "the collision of disk " + std::to_string(i) +
       (j >= 0 ? " with disk " + std::to_string(j) : std::string(" with an immovable body")) +
       " at t = " + fmt(time_) + " (restitution " + fmt(restitution) + ", approach " +
-      fmt(approach) + " m/s).");
+      fmt(approach) + " m/s)";
+  if (!std::isfinite(after))
+    throw std::logic_error("EdmdEngine: " + collision +
+                           " left a non-finite velocity (kinetic energy before: " + fmt(before) +
+                           " J).");
+  throw std::logic_error("EdmdEngine (validate): the collision rule added " + fmt(gain) +
+                         " J of kinetic energy beyond what its restitution allows (before: " +
+                         fmt(before) + " J, after: " + fmt(after) + " J) in " + collision + ".");
 }
 
 void EdmdEngine::stall_guard(const Event& ev) {

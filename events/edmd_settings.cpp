@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/scene_io.hpp"
+
 namespace clogsim {
 
 namespace {
@@ -35,7 +37,7 @@ void EdmdSettings::describe(SettingsRegistry& r) {
   r.add("edmd.lift_speed", &lift_speed, "m/s",
         "least normal speed after a collision with an immovable body that gravity pushes into "
         "(0: off)",
-        {0.0, kInf, false, true});
+        {0.0, kSpeedOfLight, false, true});
   r.add("edmd.instant_collisions", &instant_collisions,
         "crash barrier: beyond this many collisions of one disk, each within instant_time of "
         "the one before, the next is perfectly plastic",
@@ -80,6 +82,12 @@ void EdmdSettings::validate_settings() const {
   if (stall_events < 1) throw SettingsError("edmd.stall_events must be at least 1.");
   if (instant_collisions < 1) throw SettingsError("edmd.instant_collisions must be at least 1.");
   if (sleep_group < 1) throw SettingsError("edmd.sleep_group must be at least 1.");
+  // A disk lifted off a sleeper lands back on it at up to lift_speed: faster than wake_speed,
+  // every hop would wake its support, and the lift would undo the sleeping it serves.
+  if (sleep_speed > 0 && lift_speed > wake_speed)
+    throw SettingsError("edmd.lift_speed = " + std::to_string(lift_speed) +
+                        " is above edmd.wake_speed = " + std::to_string(wake_speed) +
+                        ": a disk lifted off a sleeper would wake it when it lands again.");
   if (sleep_speed > 0 && wake_speed < sleep_speed)
     throw SettingsError("edmd.wake_speed = " + std::to_string(wake_speed) +
                         " is below edmd.sleep_speed = " + std::to_string(sleep_speed) +

@@ -47,8 +47,10 @@ struct EdmdSettings {
   /// pushes the disk into, the disk leaves with a normal speed of at least lift_speed times
   /// |g.n| / |g|, so that a disk at rest on a slope it cannot sleep on chatters down it instead of
   /// colliding at t = 0 forever: period 2 lift_speed / |g| (2e-4 s, 5000 events/s per rolling
-  /// contact), height lift_speed^2 / 2|g| (5e-8 m; keep it below contact_gap * R). The lift is
-  /// ignored when deciding whether the disk sleeps. 0 turns it off.
+  /// contact), height lift_speed^2 / 2|g| (5.1e-8 m: 0.8 contact_gap R for the paper's original
+  /// disks, 2 contact_gap R for its small ones at r = 0.4). The lift is ignored when deciding
+  /// whether the disk sleeps. 0 turns it off. At most wake_speed when sleeping is on (a disk
+  /// lifted off a sleeper lands on it again at lift_speed), and below the speed of light.
   double lift_speed = 1e-3;
 
   /// Crash barrier: beyond this many collisions of one disk, each within instant_time of the one
