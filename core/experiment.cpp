@@ -267,6 +267,9 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
       observer.on_checkpoint(state);
     }
   }
+  // The reports check every whole simulated second; the last stretch (all of a run shorter than
+  // a second) is checked here.
+  check_integrity(positions(engine));
   res.duration = engine.time() - t0;
   progress(engine.time());
   return res;

@@ -80,6 +80,20 @@ TEST(BadInput, Box2DTimeStepBelowAMicrosecond) {
                  "box2d.time_step = 1e-300 is outside the allowed range [1e-06, 1] s");
 }
 
+// A lift of 1e300 m/s overflowed Walton's rule (NaN velocities); one above wake_speed would wake
+// every sleeper a lifted disk lands on again.
+TEST(BadInput, LiftSpeedBelowLightAndWakeSpeed) {
+  expect_refused({"--set", "edmd.lift_speed=1e300"},
+                 "edmd.lift_speed = 1e300 is outside the allowed range [0, 299792458) m/s");
+  expect_refused({"--set", "edmd.lift_speed=0.05"},
+                 "edmd.lift_speed = 0.050000 is above edmd.wake_speed = 0.010000");
+  // With sleeping off, wake_speed does nothing, and so does not bound the lift.
+  EXPECT_EQ(refusal({"--set", "edmd.lift_speed=0.05", "--set", "edmd.sleep_speed=0", "--set",
+                     "experiment.n_disks=10", "--set", "experiment.settle_time=0.1", "--chi", "0",
+                     "--duration", "0.1"}),
+            "ACCEPTED");
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");
@@ -140,6 +154,21 @@ TEST(BadInput, SettingsOfTheOtherEngineAreFound) {
             (std::vector<std::string>{"box2d.time_step=1e-4", " box2d .velocity_iterations=9"}));
   EXPECT_EQ(other_engine_assignments(sets, "box2d"), std::vector<std::string>{"edmd.tc=1e-6"});
   EXPECT_TRUE(other_engine_assignments({"run.seed=3"}, "edmd").empty());
+}
+
+// The integrity checks run at every whole simulated second and at every clog; the last stretch
+// of a run, and all of one shorter than a second, was not checked. A lift of 1000 m/s (allowed
+// with sleeping off) throws the disks kilometres above the silo within the first 0.5 s.
+TEST(Integrity, TheLastStretchOfARunIsChecked) {
+  const fs::path out = fs::temp_directory_path() / "clogsim_cli_last_stretch";
+  fs::remove_all(out);
+  EXPECT_EQ(
+      run_command({"--set", "edmd.lift_speed=1000", "--set", "edmd.sleep_speed=0", "--set",
+                   "experiment.n_disks=10", "--set", "experiment.settle_time=0.1", "--chi", "0",
+                   "--duration", "0.5", "--seed", "3", "--out", out.string(), "--quiet"}),
+      0);
+  const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["integrity"]["max_outside"].get<int>(), 10) << s["integrity"];
 }
 
 TEST(Determinism, SameSeedSameEgressDifferentSeedDifferentRun) {
