@@ -138,17 +138,25 @@ ExperimentResult Experiment::run(Engine& engine, double duration, ExperimentObse
   engine.set_stop_flag(stop);
   auto stopped = [&] { return stop && stop->load(); };
   // Settle with the lid closed: nothing can leave, and an engine that lets a disk out (through a
-  // wall) has failed.
-  while (engine.time() < settings_.settle_time) {
+  // wall) has failed. In stretches of 0.1 s, for the progress report: neither engine's events
+  // depend on where advance() stops (EDMD streams lazily, Box2D keeps its step grid).
+  constexpr double kSettleReport = 0.1;
+  for (long stretch = 1; engine.time() < settings_.settle_time;) {
     if (stopped()) {
       res.interrupted = true;
       return res;
     }
-    const std::vector<int> out = engine.advance(settings_.settle_time);
+    const double target =
+        std::min(settings_.settle_time, static_cast<double>(stretch) * kSettleReport);
+    const std::vector<int> out = engine.advance(target);
     if (!out.empty())
       throw std::runtime_error("disk " + std::to_string(out.front()) +
                                " left the closed silo at t = " + std::to_string(engine.time()) +
                                " s while the deposit settled (" + engine.name() + " engine)");
+    if (engine.time() >= target) {
+      observer.on_settling(engine.time(), settings_.settle_time);
+      ++stretch;
+    }
   }
   for (std::size_t i = 0; i < disks_.properties.size(); ++i) {
     const DiskState s = engine.state(static_cast<int>(i));

@@ -49,6 +49,9 @@ class ExperimentObserver {
   virtual ~ExperimentObserver() = default;
   virtual void on_exit(const ExitRecord&) {}
   virtual void on_arch(const ArchRecord&) {}
+  /// Called every 0.1 s of simulated settling (the aperture still closed) and at its end, with
+  /// the simulated time since the deposit and the settle_time it runs to.
+  virtual void on_settling(double /*time*/, double /*settle_time*/) {}
   /// Called every simulated second of the discharge and at the end.
   virtual void on_progress(const ExperimentProgress&) {}
   /// Called at the opening and every frame interval after it (if frames are asked for), with the

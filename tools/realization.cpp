@@ -31,6 +31,14 @@ class ProgressBar final : public ExperimentObserver {
   void on_arch(const ArchRecord& a) override { next_.on_arch(a); }
   void on_frame(double t, const std::vector<DiskState>& d) override { next_.on_frame(t, d); }
   void on_checkpoint(const ExperimentState& s) override { next_.on_checkpoint(s); }
+  void on_settling(double t, double settle_time) override {
+    next_.on_settling(t, settle_time);
+    const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double eta = t > 0 ? wall * (settle_time - t) / t : 0.0;
+    std::fprintf(stderr, "\rsettling the deposit (aperture closed): t %6.1f/%.1f s  ETA %4.0f s ",
+                 t, settle_time, eta);
+    std::fflush(stderr);
+  }
   void on_progress(const ExperimentProgress& p) override {
     next_.on_progress(p);
     const double wall = std::chrono::duration<double>(Clock::now() - start_).count();

@@ -132,6 +132,37 @@ TEST(ExperimentResume, TopReinjectionWaitsOutsideAndContinuesBitForBit) {
   EXPECT_EQ(again.exits_original + again.exits_added, full.exits_original + full.exits_added);
 }
 
+// The settling is reported every 0.1 s of simulated time (for the progress bar), in stretches
+// of engine.advance() that leave the events as one advance to settle_time would.
+TEST(ExperimentSettling, ReportedEveryTenthOfASecondWithTheEventsOfOneAdvance) {
+  struct Settling final : ExperimentObserver {
+    const EdmdEngine* engine = nullptr;
+    std::vector<double> times;
+    nlohmann::json last;
+    void on_settling(double t, double settle_time) override {
+      EXPECT_EQ(settle_time, 0.35);
+      times.push_back(t);
+      last = engine->save_state();
+    }
+  } settling;
+  ExperimentSettings s = small_silo();
+  s.settle_time = 0.35;
+  Experiment ex(s, 11);
+  EdmdEngine engine(ex.scene(), EdmdSettings{});
+  settling.engine = &engine;
+  ex.run(engine, 0.1, settling);
+  ASSERT_EQ(settling.times.size(), 4u);
+  EXPECT_NEAR(settling.times[0], 0.1, 1e-15);
+  EXPECT_NEAR(settling.times[2], 0.3, 1e-15);
+  EXPECT_EQ(settling.times[3], 0.35);
+
+  Experiment same(s, 11);
+  EdmdEngine at_once(same.scene(), EdmdSettings{});
+  at_once.advance(0.35);
+  EXPECT_GT(at_once.counters()["events_total"].get<long long>(), 1000);
+  EXPECT_EQ(settling.last, at_once.save_state());
+}
+
 TEST(ExperimentResume, MalformedStateIsRefused) {
   nlohmann::json j = to_json(ExperimentState{});
   j.erase("last_exit");
