@@ -97,6 +97,20 @@ void ExperimentSettings::validate() const {
        << " with experiment.original_radius = " << original_radius << " m)";
     throw SettingsError(os.str());
   }
+  // A kick gives the lightest disk at most kick_max_impulse / m_min, and as much again from the
+  // global kick (the same impulse, or the velocity change of an original disk): below light's
+  // speed, as every speed of a scene (validate_scene).
+  const double m_min = areal_density * M_PI * smallest * smallest;
+  const double m_original = areal_density * M_PI * original_radius * original_radius;
+  const double kick_speed =
+      kick_max_impulse / m_min +
+      (global_kick ? kick_max_impulse / (global_kick_velocity ? m_original : m_min) : 0.0);
+  if (kick_max_impulse > 0.0 && !(kick_speed < kSpeedOfLight)) {
+    os << "experiment.kick_max_impulse = " << kick_max_impulse << " N s: a kick would give the "
+       << "lightest disk (" << m_min << " kg) up to " << kick_speed
+       << " m/s, faster than light (experiment.areal_density = " << areal_density << " kg/m^2)";
+    throw SettingsError(os.str());
+  }
   if (2.0 * rmax * (1.0 + deposit_gap) > silo.width) {
     os << "experiment.original_radius = " << original_radius
        << " m: a disk of that size does not fit in a silo of width " << silo.width << " m";

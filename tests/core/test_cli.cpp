@@ -94,6 +94,15 @@ TEST(BadInput, LiftSpeedBelowLightAndWakeSpeed) {
             "ACCEPTED");
 }
 
+// Kicks of 1e9 N s, or the default kick on disks of 1e-300 kg/m^2, gave speeds beyond light's:
+// the run stalled after the first kick.
+TEST(BadInput, KicksFasterThanLight) {
+  expect_refused({"--set", "experiment.kick_max_impulse=1e9"},
+                 "experiment.kick_max_impulse = 1e+09 N s: a kick would give the lightest disk "
+                 "(0.00212372 kg) up to 9.41745e+11 m/s, faster than light");
+  expect_refused({"--set", "experiment.areal_density=1e-300"}, "m/s, faster than light");
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");

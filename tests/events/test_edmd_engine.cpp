@@ -276,6 +276,27 @@ TEST(EdmdEngine, StallGuardThrows) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("stalled"), std::string::npos) << msg;
     EXPECT_NE(msg.find("disk 0"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("inelastic collapse"), std::string::npos) << msg;
+  }
+}
+
+// A disk of 1e-5 m at 2e5 m/s, elastic, in a 1 m box: after 8 ms one ulp of the clock (1.7e-18 s)
+// moves it 3.4e-8 of its radius, beyond the resolution of contacts (1e-9), and the recheck
+// rejects its wall contact for ever. The stall guard must name that cause, not a collapse.
+TEST(EdmdEngine, StallOfADiskTooFastForTheClockNamesTheSpeed) {
+  Scene s = box_scene(1.0, 1.0);
+  s.walls.push_back({{Vec2(0, 1), Vec2(1, 1)}, false});
+  s.material.restitution = 1.0;
+  add_disk(s, 1e-5, Vec2(0.5, 0.5), Vec2(2e5, 7e4));
+  EdmdEngine eng(s, EdmdSettings{});
+  try {
+    eng.advance(2.0);
+    FAIL() << "no stall detected";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("stalled"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("too fast for its contacts to be timed"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("inelastic collapse"), std::string::npos) << msg;
   }
 }
 
