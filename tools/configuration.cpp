@@ -1,6 +1,7 @@
 #include "tools/configuration.hpp"
 
 #include <set>
+#include <sstream>
 
 #include "events/edmd_engine.hpp"
 
@@ -25,6 +26,15 @@ Configuration::Configuration() {
 
 void Configuration::validate() const {
   experiment.validate();
+  // Box2D keeps the experiment's clocks on its step grid: a step longer than the kick period
+  // would merge kicks (at 1 s, five kicks of a 0.5 s run became one, and it ran 0.9 s).
+  if (run.engine == "box2d" && box2d.time_step > experiment.kick_period) {
+    std::ostringstream os;
+    os << "box2d.time_step = " << box2d.time_step
+       << " s is longer than experiment.kick_period = " << experiment.kick_period
+       << " s: the kicks could not be applied on Box2D's step grid";
+    throw SettingsError(os.str());
+  }
 }
 
 std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,

@@ -103,6 +103,17 @@ TEST(BadInput, KicksFasterThanLight) {
   expect_refused({"--set", "experiment.areal_density=1e-300"}, "m/s, faster than light");
 }
 
+// With a Box2D step of 1 s, the kicks of a 0.5 s run (one every 0.1 s) merged into one, and the
+// run lasted 0.9 s.
+TEST(BadInput, Box2DTimeStepLongerThanTheKickPeriod) {
+  expect_refused({"--engine", "box2d", "--set", "box2d.time_step=1"},
+                 "box2d.time_step = 1 s is longer than experiment.kick_period = 0.1 s");
+  // The step is Box2D's: it does not bound an EDMD run.
+  EXPECT_EQ(refusal({"--set", "box2d.time_step=1", "--set", "experiment.n_disks=10", "--set",
+                     "experiment.settle_time=0.1", "--chi", "0", "--duration", "0.1"}),
+            "ACCEPTED");
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");
