@@ -720,7 +720,7 @@ void EdmdEngine::stall_guard(const Event& ev) {
   }
   if (++stall_count_ <= settings_.stall_events) return;
   // Which cause: a disk of the last events so fast that one ulp of the clock moves it beyond a
-  // tenth of the contact resolution (kOverlapTolerance of its radius) cannot have its contacts
+  // tenth of the gap the recheck accepts (kRecheckGap of its radius) cannot have its contacts
   // timed; otherwise the collapse remedies did not stop a collapse.
   const double ulp = std::nextafter(time_, geometry::kNever) - time_;
   double fastest = 0.0;  // the largest |v| ulp / R among the disks of the last events
@@ -737,11 +737,11 @@ void EdmdEngine::stall_guard(const Event& ev) {
   std::ostringstream s;
   s << "EdmdEngine: stalled: " << stall_count_ << " events while time advanced by less than "
     << settings_.stall_time << " s (from t = " << fmt(stall_mark_) << "); ";
-  if (fastest > 0.1 * kOverlapTolerance)
+  if (fastest > 0.1 * kRecheckGap)
     s << "disk " << fast_disk << " moves " << fmt(velocity_at(disks_[fast_disk], time_).norm())
       << " m/s, " << fmt(fastest) << " of its radius in one step of the clock at this time ("
-      << fmt(ulp) << " s): too fast for its contacts to be timed (they are resolved to "
-      << kOverlapTolerance << " of the radius). Last events:";
+      << fmt(ulp) << " s): too fast for its contacts to be timed (a contact is accepted within "
+      << kRecheckGap << " of the radius). Last events:";
   else
     s << "inelastic collapse that sleeping and the TC model (edmd.tc) did not stop. Last events:";
   for (long long k = std::max(0LL, recent_count_ - kRecentEvents); k < recent_count_; ++k)

@@ -281,7 +281,7 @@ TEST(EdmdEngine, StallGuardThrows) {
 }
 
 // A disk of 1e-5 m at 2e5 m/s, elastic, in a 1 m box: after 8 ms one ulp of the clock (1.7e-18 s)
-// moves it 3.4e-8 of its radius, beyond the resolution of contacts (1e-9), and the recheck
+// moves it 3.4e-8 of its radius, beyond the gap the recheck accepts (1e-8), and the recheck
 // rejects its wall contact for ever. The stall guard must name that cause, not a collapse.
 TEST(EdmdEngine, StallOfADiskTooFastForTheClockNamesTheSpeed) {
   Scene s = box_scene(1.0, 1.0);
