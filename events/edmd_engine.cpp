@@ -90,7 +90,8 @@
 // P A = <KE> + virial / (2 T) in 2D (core/scene_io.cpp).
 //
 // Validate mode (edmd.validate) scans for overlaps after every event (see check_overlaps) and
-// makes the energy audit of every collision fatal (see audit_energy; counted in any mode).
+// makes the energy audit of every collision fatal (see audit_energy and audit_jam; counted in
+// any mode).
 // Periodic boxes wrap disks at cell crossings and use the minimum image; walls are not imaged.
 //
 // Files: this one holds prediction, the event loop, collisions, the lift and the guards;
@@ -520,17 +521,22 @@ void EdmdEngine::collide_disks(int i, int j) {
     // Crash barrier (see the top of the file): a perfectly plastic merge of the linear
     // velocities: the pair moves on together (momentum kept), or the disk stops.
     ++jams_;
+    auto pair_energy = [&] {
+      return kinetic_energy_of(a) + (immovable ? 0.0 : kinetic_energy_of(b));
+    };
+    const double before = pair_energy();
     if (immovable) {
       a.vel = Vec2::Zero();
       a.last_lift = time_;  // and hop off vertically (the pocket lift), if gravity pushes in
       finish_immovable_contact(i, n);
-      if (a.instant_hits > 2 * settings_.instant_collisions) force_sleep(i);
     } else if (std::max(a.instant_hits, b.instant_hits) <= 2 * settings_.instant_collisions) {
       const Vec2 vc = (a.mass * a.vel + b.mass * b.vel) / (a.mass + b.mass);
       a.vel = b.vel = vc;
     } else {  // still jammed (a chain pressed against a wall halves forever): both stop
       a.vel = b.vel = Vec2::Zero();
     }
+    audit_jam(i, immovable ? -1 : j, before, pair_energy());
+    if (immovable && a.instant_hits > 2 * settings_.instant_collisions) force_sleep(i);
   } else {
     const double e = elastic     ? 1.0
                      : immovable ? lifted_restitution(i, n, -u)
@@ -582,9 +588,11 @@ void EdmdEngine::collide_wall(int i, EventKind kind, int index) {
   // No TC against walls and corners: see collide_disks.
   if (jammed(a)) {
     ++jams_;
+    const double before = kinetic_energy_of(a);
     a.vel = Vec2::Zero();
     a.last_lift = time_;  // and hop off vertically (the pocket lift), if gravity pushes in
     finish_immovable_contact(i, n);
+    audit_jam(i, -1, before, kinetic_energy_of(a));
     if (a.instant_hits > 2 * settings_.instant_collisions) force_sleep(i);
   } else {
     const double approach = -a.vel.dot(n);
@@ -693,23 +701,41 @@ void EdmdEngine::audit_energy(int i, int j, double restitution, double approach,
   const double gain =
       energy_gain_beyond_restitution(restitution, approach, inv_mass, before, after);
   if (std::isfinite(after) && gain <= kEnergyTolerance * std::max(before, after)) return;
+  flag_energy_gain(
+      i, j, gain, before, after,
+      "Walton's rule (restitution " + fmt(restitution) + ", approach " + fmt(approach) + " m/s)");
+}
+
+// The audit of a jam (the crash barrier): merging or stopping the linear velocities cannot add
+// kinetic energy, and the lift off an immovable body adds at most m (2 lift_speed)^2 / 2.
+void EdmdEngine::audit_jam(int i, int j, double before, double after) {
+  const double lift = 2.0 * settings_.lift_speed;
+  const double gain = after - before - (j < 0 ? 0.5 * disks_[i].mass * lift * lift : 0.0);
+  if (std::isfinite(after) && gain <= kEnergyTolerance * std::max(before, after)) return;
+  flag_energy_gain(i, j, gain, before, after, "the crash barrier's plastic jam");
+}
+
+// A collision the audit flagged: counted, and fatal in validate mode. A non-finite velocity
+// cannot be continued (the disk would drop out of every prediction unseen): fatal in any mode.
+void EdmdEngine::flag_energy_gain(int i, int j, double gain, double before, double after,
+                                  const std::string& what) {
   ++energy_gains_;
   if (std::isfinite(gain)) largest_energy_gain_ = std::max(largest_energy_gain_, gain);
-  // A non-finite velocity cannot be continued (the disk would drop out of every prediction
-  // unseen): fatal in any mode.
   if (!settings_.validate && std::isfinite(after)) return;
   const std::string collision =
       "the collision of disk " + std::to_string(i) +
       (j >= 0 ? " with disk " + std::to_string(j) : std::string(" with an immovable body")) +
-      " at t = " + fmt(time_) + " (restitution " + fmt(restitution) + ", approach " +
-      fmt(approach) + " m/s)";
+      " at t = " + fmt(time_);
   if (!std::isfinite(after))
-    throw std::logic_error("EdmdEngine: " + collision +
-                           " left a non-finite velocity (kinetic energy before: " + fmt(before) +
-                           " J).");
-  throw std::logic_error("EdmdEngine (validate): the collision rule added " + fmt(gain) +
-                         " J of kinetic energy beyond what its restitution allows (before: " +
-                         fmt(before) + " J, after: " + fmt(after) + " J) in " + collision + ".");
+    throw std::logic_error("EdmdEngine: " + what + " left a non-finite velocity in " + collision +
+                           " (kinetic energy before: " + fmt(before) + " J).");
+  throw std::logic_error("EdmdEngine (validate): " + what + " added " + fmt(gain) +
+                         " J of kinetic energy beyond what it allows (before: " + fmt(before) +
+                         " J, after: " + fmt(after) + " J) in " + collision + ".");
+}
+
+double EdmdEngine::kinetic_energy_of(const Disk& d) const {
+  return kinetic_energy(Body{d.vel, d.omega, d.inv_mass, d.inv_inertia, d.radius});
 }
 
 void EdmdEngine::stall_guard(const Event& ev) {

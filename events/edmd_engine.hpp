@@ -143,6 +143,10 @@ class EdmdEngine final : public Engine {
   void finish_immovable_contact(int i, const Vec2& n);
   void audit_energy(int i, int j, double restitution, double approach, double inv_mass,
                     double before, double after);
+  void audit_jam(int i, int j, double before, double after);
+  void flag_energy_gain(int i, int j, double gain, double before, double after,
+                        const std::string& what);
+  double kinetic_energy_of(const Disk& d) const;
   bool jammed(Disk& d);
   void fall_asleep(int i);
   void force_sleep(int i);

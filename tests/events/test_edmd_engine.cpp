@@ -318,6 +318,8 @@ TEST(EdmdEngine, InstantTimeSetsTheCrashBarrierWindow) {
       EXPECT_EQ(jams, 0);
     else
       EXPECT_GT(jams, 0);
+    // The audit covers the jams too: a stop plus the lift's hop adds nothing beyond the lift.
+    EXPECT_EQ(eng.counters()["energy_gains"].get<long long>(), 0);
     EXPECT_GT(eng.counters()["lifts"].get<long long>(), 1000);  // hopping, in both cases
     EXPECT_NEAR(eng.state(0).position.y(), kRo, 1e-6);
   }
