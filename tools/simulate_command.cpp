@@ -96,14 +96,23 @@ int simulate_command(const std::vector<std::string>& args) {
     throw SettingsError(file + ": the " + name + " engine cannot run this scene: " + e.what());
   }
 
-  // No exit line: one advance reaches T; the loop only guards against an engine that stops early.
-  while (engine->time() < until) {
-    const double before = engine->time();
-    engine->advance(until);
-    if (!(engine->time() > before))
-      throw std::runtime_error("the " + name +
-                               " engine made no progress at t = " + std::to_string(before) + " s");
+  // No exit line: the advances reach T, in 100 stretches for the progress line (on a terminal).
+  // Neither engine's events depend on where advance() stops (EDMD streams lazily, Box2D keeps its
+  // step grid); the inner loop only guards against an engine that stops early.
+  const bool progress = isatty(STDERR_FILENO);
+  constexpr int kStretches = 100;
+  for (int k = 1; k <= kStretches; ++k) {
+    const double target = k == kStretches ? until : until * k / kStretches;
+    while (engine->time() < target) {
+      const double before = engine->time();
+      engine->advance(target);
+      if (!(engine->time() > before))
+        throw std::runtime_error(
+            "the " + name + " engine made no progress at t = " + std::to_string(before) + " s");
+    }
+    if (progress) std::fprintf(stderr, "\rclogsim simulate: t = %g of %g s ", target, until);
   }
+  if (progress) std::fprintf(stderr, "\n");
 
   // A state beyond the range of doubles (a disk in free fall for 1e160 s) is not a result.
   for (int i = 0; i < static_cast<int>(scene.disks.size()); ++i) {

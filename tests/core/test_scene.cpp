@@ -12,6 +12,7 @@
 
 #include "core/scene_io.hpp"
 #include "core/settings.hpp"
+#include "events/edmd_engine.hpp"
 #include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "validation/box2d/box2d_engine.hpp"
@@ -519,6 +520,21 @@ TEST(SceneCli, OutputHoldsEveryKey) {
   EXPECT_NEAR(out["kinetic_energy"]["translational"].get<double>(), kt, 1e-12);
   EXPECT_NEAR(out["kinetic_energy"]["rotational"].get<double>(), kr, 1e-12);
   EXPECT_NEAR(out["kinetic_energy"]["total"].get<double>(), kt + kr, 1e-12);
+}
+
+// simulate advances in 100 stretches (for its progress line): the same events, and the same
+// state at T, as one advance to T.
+TEST(SceneCli, TheProgressStretchesLeaveTheRunAlone) {
+  const json j = base_scene();
+  const fs::path in = scene_file("clogsim_scene_stretches.json", j);
+  const json out = run_cli({in.string(), "--until", "0.7"}, "stretches");
+  const Scene s = parse_scene(j.dump());
+  EdmdEngine engine(s, EdmdSettings{});
+  engine.advance(0.7);
+  const json direct = scene_result_json(s, engine);
+  EXPECT_GT(direct["events"]["events"]["disk-wall"].get<long>(), 10) << direct["events"];
+  for (const char* k : {"disks", "events", "kinetic_energy", "time"})
+    EXPECT_EQ(out[k], direct[k]) << k;
 }
 
 TEST(SceneCli, WithoutOutTheJsonGoesToStdout) {
