@@ -1,5 +1,5 @@
 add_library(clogsim_cli STATIC configuration.cpp realization.cpp run_command.cpp python_command.cpp simulate_command.cpp sweep.cpp sweep_progress.cpp sweep_status.cpp
-                               clog_survival_command.cpp)
+                               clog_survival_command.cpp clog_states.cpp arch_finder_command.cpp)
 target_include_directories(clogsim_cli PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(clogsim_cli PUBLIC clogsim_lib clogsim_box2d Boost::program_options)
 

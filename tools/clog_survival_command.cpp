@@ -21,6 +21,7 @@
 #include "core/kick.hpp"
 #include "core/random.hpp"
 #include "core/run_output.hpp"
+#include "tools/clog_states.hpp"
 #include "tools/command_line.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
@@ -30,66 +31,6 @@ namespace fs = std::filesystem;
 
 namespace clogsim {
 namespace {
-
-/// A clogged state: the positions of every disk at the removal of arch `index`.
-struct ClogState {
-  int index = 0;
-  std::vector<Vec2> positions;
-  std::vector<int> arch;  ///< the arch's disks, left wall to right
-  int n_added = 0;        ///< added disks in the arch
-  bool weak = false;      ///< its largest branch-vector angle exceeds 180 degrees
-};
-
-/// The found arches of `file`, checked against the disks of the run's configuration.
-std::vector<ClogState> read_clogs(const fs::path& file, const DiskSet& disks) {
-  std::ifstream in(file);
-  if (!in) throw SettingsError("cannot read " + file.string());
-  std::vector<ClogState> clogs;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::string where = file.string() + " line " + std::to_string(number);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw SettingsError(where + " is not JSON (" + e.what() + "); a run killed mid-line?");
-    }
-    if (!j.value("found", false)) continue;  // no arch: no clogged state to test
-    try {
-      ClogState c;
-      c.index = j.at("index").get<int>();
-      c.positions.assign(disks.properties.size(), Vec2(NAN, NAN));
-      for (const auto& d : j.at("disks")) c.arch.push_back(d.at("id").get<int>());
-      c.weak = j.value("weak", false);
-      for (const auto& d : j.at("all")) {
-        const int id = d.at("id").get<int>();
-        if (id < 0 || id >= static_cast<int>(disks.properties.size()))
-          throw SettingsError(where + ": disk " + std::to_string(id) +
-                              " is not a disk of the run's configuration");
-        const double r = d.at("radius").get<double>();
-        const double want = disks.properties[id].radius;
-        if (std::abs(r - want) > 1e-12 * want)
-          throw SettingsError(where + ": disk " + std::to_string(id) + " has radius " +
-                              std::to_string(r) + " m, the configuration gives " +
-                              std::to_string(want) + " m");
-        c.positions[id] = Vec2(d.at("x").get<double>(), d.at("y").get<double>());
-      }
-      for (const auto& p : c.positions)
-        if (!std::isfinite(p.x()))
-          throw SettingsError(where + ": not every disk of the configuration is listed");
-      for (int id : c.arch) {
-        if (id < 0 || id >= static_cast<int>(disks.properties.size()))
-          throw SettingsError(where + ": arch disk " + std::to_string(id) + " is not a disk");
-        c.n_added += disks.species[id] == Species::kAdded;
-      }
-      clogs.push_back(std::move(c));
-    } catch (const nlohmann::json::exception& e) {
-      throw SettingsError(where + " is not an arch record of clogsim (" + e.what() + ")");
-    }
-  }
-  return clogs;
-}
 
 std::vector<int> parse_indices(const std::string& text) {
   std::vector<int> out;
@@ -247,7 +188,7 @@ int clog_survival_command(const std::vector<std::string>& args) {
   const std::uint64_t base = vm.count("seed") ? vm["seed"].as<std::uint64_t>() : config.run.seed;
 
   const DiskSet disks = make_disks(es);
-  std::vector<ClogState> clogs = read_clogs(dir / "arches.jsonl", disks);
+  std::vector<ClogState> clogs = read_clogs(dir / "arches.jsonl", disks, false);
   if (vm.count("arches")) {
     const std::vector<int> want = parse_indices(vm["arches"].as<std::string>());
     std::vector<ClogState> chosen;

@@ -14,6 +14,7 @@ int config_command(const std::vector<std::string>& args);
 int simulate_command(const std::vector<std::string>& args);
 int sweep_command(const std::vector<std::string>& args);
 int clog_survival_command(const std::vector<std::string>& args);
+int arch_finder_command(const std::vector<std::string>& args);
 /// `clogsim NAME ...` for the commands in tools/py/NAME.py; `self` is this binary's path.
 int python_command(const std::string& name, const std::string& self,
                    const std::vector<std::string>& args);

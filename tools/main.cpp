@@ -26,6 +26,8 @@ const char* kUsage =
     "  sweep CONFIG --out DIR   many realizations over engines x r x chi (--jobs, --shard, MPI)\n"
     "  clog-survival RUN   kick the clogged states of a run again, on either engine: do its\n"
     "                 arches hold? (--engine, --for T, --trials N)\n"
+    "  arch-finder RUN... --tolerance T   find the arches of a run's clogged states again with\n"
+    "                 another contact tolerance: which removals would change\n"
     "  config         print every setting with its default and documentation (an INI file)\n"
     "  analyze DIR    report.md and the paper's figures from a sweep (Python, matplotlib)\n"
     "  crosscheck     both engines on the same realizations, compared (Python)\n"
@@ -80,6 +82,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return clogsim::simulate_command(args);
     if (cmd == "sweep") return clogsim::sweep_command(args);
     if (cmd == "clog-survival") return clogsim::clog_survival_command(args);
+    if (cmd == "arch-finder") return clogsim::arch_finder_command(args);
     for (const char* py : {"analyze", "snapshot", "movie", "crosscheck"})
       if (cmd == py) return clogsim::python_command(cmd, self_path(argv[0]), args);
     std::cerr << "clogsim: unknown command '" << cmd << "'\n\n" << kUsage;
