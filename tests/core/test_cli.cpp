@@ -16,8 +16,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string refusal(std::vector<std::string> args) {
-  const fs::path out = fs::temp_directory_path() / "clogsim_cli_refused";
+// `tag` names the output folder: a test whose run may be accepted needs one of its own, since the
+// tests run in parallel and each clears its folder first.
+std::string refusal(std::vector<std::string> args, const std::string& tag = "refused") {
+  const fs::path out = fs::temp_directory_path() / ("clogsim_cli_" + tag);
   fs::remove_all(out);
   args.push_back("--out");
   args.push_back(out.string());
@@ -90,7 +92,8 @@ TEST(BadInput, LiftSpeedBelowLightAndWakeSpeed) {
   // With sleeping off, wake_speed does nothing, and so does not bound the lift.
   EXPECT_EQ(refusal({"--set", "edmd.lift_speed=0.05", "--set", "edmd.sleep_speed=0", "--set",
                      "experiment.n_disks=10", "--set", "experiment.settle_time=0.1", "--chi", "0",
-                     "--duration", "0.1"}),
+                     "--duration", "0.1"},
+                    "lift_accepted"),
             "ACCEPTED");
 }
 
@@ -110,7 +113,8 @@ TEST(BadInput, Box2DTimeStepLongerThanTheKickPeriod) {
                  "box2d.time_step = 1 s is longer than experiment.kick_period = 0.1 s");
   // The step is Box2D's: it does not bound an EDMD run.
   EXPECT_EQ(refusal({"--set", "box2d.time_step=1", "--set", "experiment.n_disks=10", "--set",
-                     "experiment.settle_time=0.1", "--chi", "0", "--duration", "0.1"}),
+                     "experiment.settle_time=0.1", "--chi", "0", "--duration", "0.1"},
+                    "box2d_step_accepted"),
             "ACCEPTED");
 }
 

@@ -232,7 +232,7 @@ TEST(ClogRule, AStopDuringTheSettlingEndsTheRun) {
   s.settle_time = 5.0;
   Experiment ex(s, 1);
   StagedEngine engine(staged_positions(s.silo));
-  engine.stop_at = 2.0;
+  engine.stop_at = 2.05;  // inside a stretch of the settling (it advances 0.1 s at a time)
   std::atomic<bool> stop{false};
   engine.ctrl_c = &stop;
   Recorder rec;
