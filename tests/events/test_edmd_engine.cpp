@@ -260,6 +260,16 @@ TEST(EdmdEngine, RejectsInvalidScenes) {
 
 // Without sleeping, the lift and the TC model a dropped ball collapses (infinitely many bounces in
 // finite time, then contact at t = 0 forever): the stall guard must throw, not hang.
+// The message of the stall guard's error when `eng` advances to `until`, or "" if none.
+std::string stall_message(EdmdEngine& eng, double until) {
+  try {
+    eng.advance(until);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(EdmdEngine, StallGuardThrows) {
   Scene s = box_scene(1.0, 1.0);
   add_disk(s, kRo, Vec2(0.5, kRo + 0.1));
@@ -269,15 +279,10 @@ TEST(EdmdEngine, StallGuardThrows) {
   set.lift_speed = 0.0;
   set.stall_events = 1000;
   EdmdEngine eng(s, set);
-  try {
-    eng.advance(10.0);
-    FAIL() << "no stall detected";
-  } catch (const std::runtime_error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("stalled"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("disk 0"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("inelastic collapse"), std::string::npos) << msg;
-  }
+  const std::string msg = stall_message(eng, 10.0);
+  EXPECT_NE(msg.find("stalled"), std::string::npos) << "no stall detected: " << msg;
+  EXPECT_NE(msg.find("disk 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("inelastic collapse"), std::string::npos) << msg;
 }
 
 // A disk of 1e-5 m at 2e5 m/s, elastic, in a 1 m box: after 8 ms one ulp of the clock (1.7e-18 s)
@@ -289,15 +294,10 @@ TEST(EdmdEngine, StallOfADiskTooFastForTheClockNamesTheSpeed) {
   s.material.restitution = 1.0;
   add_disk(s, 1e-5, Vec2(0.5, 0.5), Vec2(2e5, 7e4));
   EdmdEngine eng(s, EdmdSettings{});
-  try {
-    eng.advance(2.0);
-    FAIL() << "no stall detected";
-  } catch (const std::runtime_error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("stalled"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("too fast for its contacts to be timed"), std::string::npos) << msg;
-    EXPECT_EQ(msg.find("inelastic collapse"), std::string::npos) << msg;
-  }
+  const std::string msg = stall_message(eng, 2.0);
+  EXPECT_NE(msg.find("stalled"), std::string::npos) << "no stall detected: " << msg;
+  EXPECT_NE(msg.find("too fast for its contacts to be timed"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("inelastic collapse"), std::string::npos) << msg;
 }
 
 // The crash barrier's "instant" is a setting: a ball on a floor, with sleeping off, settles into
