@@ -17,6 +17,7 @@
 #include "core/arch.hpp"
 #include "core/run_output.hpp"
 #include "tools/clog_states.hpp"
+#include "tools/command_line.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 
@@ -46,16 +47,9 @@ int arch_finder_command(const std::vector<std::string>& args) {
       "tolerance", po::value<std::vector<double>>(&tolerances)->composing(),
       "a contact tolerance to try, in [0, 1]; repeatable")(
       "out", po::value<std::string>(), "CSV file, one row per state and tolerance (replaced)");
-  po::options_description hidden;
-  std::vector<std::string> runs;
-  hidden.add_options()("run", po::value<std::vector<std::string>>(&runs), "run folder");
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("run", -1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
+  const po::variables_map vm = parse_argument_list(args, opts, "run", "run folder");
+  const std::vector<std::string> runs =
+      vm.count("run") ? vm["run"].as<std::vector<std::string>>() : std::vector<std::string>{};
   if (vm.count("help")) {
     std::cout << opts
               << "\nCSV columns: run, record (index in arches.jsonl), time [s], tolerance, "
