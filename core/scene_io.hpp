@@ -69,7 +69,7 @@ Scene read_scene(const std::filesystem::path& file);
 inline constexpr double kReachInSmallestRadii = 1e6;
 
 /// [m/s] No speed of a scene's disk, nor an engine's speed setting, may reach light's: beyond it a
-/// state is not physical, and squares of such speeds near the range of doubles.
+/// state is not physical, and the squares of such speeds come near the range of doubles.
 inline constexpr double kSpeedOfLight = 299792458.0;
 
 /// The checks that do not depend on the file format: sizes, finite numbers, radius and mass > 0,
