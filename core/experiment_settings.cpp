@@ -116,6 +116,17 @@ void ExperimentSettings::validate() const {
        << " m: a disk of that size does not fit in a silo of width " << silo.width << " m";
     throw SettingsError(os.str());
   }
+  // A re-injected disk is placed at least reinjection_gap from the side walls (column) and below
+  // the top of the silo (top): with a gap wider than the room left beside a disk, the abscissae
+  // were drawn beyond the side walls and the disks went back in outside the silo.
+  const double room = std::min(0.5 * silo.width, silo.total_height - silo.hopper_height) - rmax;
+  if (reinjection_gap >= room) {
+    os << "experiment.reinjection_gap = " << reinjection_gap << " m leaves no room for a "
+       << "re-injected disk of radius " << rmax << " m: it must be below " << room
+       << " m (the smaller of silo.width / 2 and the height of the silo above the hopper, less "
+       << "the radius)";
+    throw SettingsError(os.str());
+  }
 }
 
 }  // namespace clogsim

@@ -118,6 +118,15 @@ TEST(BadInput, Box2DTimeStepLongerThanTheKickPeriod) {
             "ACCEPTED");
 }
 
+// A gap of 1 m beside disks in a silo 1 m wide put the re-injected disks outside it.
+TEST(BadInput, ReinjectionGapWiderThanTheSilo) {
+  expect_refused({"--set", "experiment.reinjection_gap=1"},
+                 "experiment.reinjection_gap = 1 m leaves no room for a re-injected disk");
+  expect_refused(
+      {"--set", "experiment.reinjection=top", "--set", "experiment.reinjection_gap=0.45"},
+      "leaves no room");
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");
