@@ -26,6 +26,15 @@ Configuration::Configuration() {
 
 void Configuration::validate() const {
   experiment.validate();
+  // As for the kick and clog clocks (experiment_settings.cpp): frames closer than a microsecond
+  // stop advancing time (at 1e-300 s every frame fell at t = 0, and the run wrote a gigabyte of
+  // them in 5 s without moving).
+  if (run.frames > 0.0 && run.frames < 1e-6) {
+    std::ostringstream os;
+    os << "run.frames = " << run.frames
+       << " s: frames must be at least 1e-06 s apart (or 0: no frames)";
+    throw SettingsError(os.str());
+  }
   // Box2D keeps the experiment's clocks on its step grid: a step longer than the kick period
   // would merge kicks (at 1 s, five kicks of a 0.5 s run became one, and it ran 0.9 s).
   if (run.engine == "box2d" && box2d.time_step > experiment.kick_period) {
@@ -62,6 +71,12 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
     if (va != vb) return key + " = " + va + " in " + a_name + ", " + vb + " in " + b_name;
   }
   return "";
+}
+
+nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::string>& used) {
+  for (const char* engine : {"box2d", "edmd"})
+    if (!used.count(engine)) j.erase(engine);
+  return j;
 }
 
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,

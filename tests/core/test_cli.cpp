@@ -77,6 +77,11 @@ TEST(BadInput, KickPeriodAndClogTimeBelowAMicrosecond) {
 }
 
 // A Box2D step of 1e-300 s overflowed the step count: "simulated" 0.5 s in which nothing moved.
+// At 1e-300 s every frame fell at t = 0: the run hung, writing frames.
+TEST(BadInput, FramesCloserThanAMicrosecond) {
+  expect_refused({"--frames", "1e-300"}, "run.frames = 1e-300 s: frames must be at least 1e-06 s");
+}
+
 TEST(BadInput, Box2DTimeStepBelowAMicrosecond) {
   expect_refused({"--engine", "box2d", "--set", "box2d.time_step=1e-300"},
                  "box2d.time_step = 1e-300 is outside the allowed range [1e-06, 1] s");
