@@ -137,9 +137,10 @@ struct RealizationStatus {
 std::vector<RealizationStatus> sweep_status(const SweepPlan& plan,
                                             const std::filesystem::path& dir);
 /// Core-seconds the unfinished realizations still need at the pace so far (wall / reached, the
-/// settling included: the mean over the finished realizations, or if none has finished over the
-/// partial ones): a partial, resumable one for the discharge left, any other for the whole
-/// duration. NaN if no realization has reached t > 0.
+/// settling included) of their cell (engine, r, chi): the mean over its finished realizations, or
+/// if none has finished over its partial ones, or for a cell with neither the whole sweep's pace
+/// found the same way; a partial, resumable realization for the discharge left, any other for
+/// the whole duration. NaN if no realization has reached t > 0.
 double remaining_core_seconds(const std::vector<RealizationStatus>& rows);
 /// The rows as a Markdown table, then one line: done / total, wall seconds spent, core-hours left.
 std::string status_table(const std::vector<RealizationStatus>& rows);

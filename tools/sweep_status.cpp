@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "tools/sweep.hpp"
@@ -87,24 +88,44 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
   return rows;
 }
 
+namespace {
+
+/// The cell (engine, r, chi) of a realization: its name without the trailing "_<index>".
+std::string cell_of(const std::string& name) {
+  return name.substr(0, name.rfind('_'));
+}
+
+}  // namespace
+
 double remaining_core_seconds(const std::vector<RealizationStatus>& rows) {
-  // The pace (wall seconds per simulated second, the settling included): the mean over the
-  // finished realizations, or if none has finished, over the partial ones (early on biased
-  // high by the settling).
-  double sum[2] = {0.0, 0.0};
-  int count[2] = {0, 0};
+  // The pace (wall seconds per simulated second, the settling included) of a cell: the mean over
+  // its finished realizations, or if none has finished, over its partial ones (early on biased
+  // high by the settling); a cell with neither takes the pace of the whole sweep, found the same
+  // way. Per cell, since the engines' paces differ a hundredfold and the mixtures' several times.
+  struct Pace {
+    double sum[2] = {0.0, 0.0};
+    int count[2] = {0, 0};
+    double value() const {
+      const int k = count[1] > 0 ? 1 : 0;
+      return count[k] > 0 ? sum[k] / count[k] : std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  Pace all;
+  std::map<std::string, Pace> by_cell;
   for (const auto& r : rows)
     if (std::isfinite(r.reached) && r.reached > 0.0 && std::isfinite(r.wall)) {
       const int done = r.progress == Progress::kDone;
-      sum[done] += r.wall / r.reached;
-      ++count[done];
+      for (Pace* p : {&all, &by_cell[cell_of(r.name)]}) {
+        p->sum[done] += r.wall / r.reached;
+        ++p->count[done];
+      }
     }
-  const int k = count[1] > 0 ? 1 : 0;
-  if (count[k] == 0) return std::numeric_limits<double>::quiet_NaN();
-  const double pace = sum[k] / count[k];
+  if (!std::isfinite(all.value())) return std::numeric_limits<double>::quiet_NaN();
   double rest = 0.0;
   for (const auto& r : rows) {
     if (r.progress == Progress::kDone) continue;
+    const auto cell = by_cell.find(cell_of(r.name));
+    const double pace = cell != by_cell.end() ? cell->second.value() : all.value();
     const bool resumes = r.progress == Progress::kPartialResumable && r.reached > 0.0;
     rest += pace * (resumes ? r.duration - r.reached : r.duration);
   }
@@ -139,7 +160,8 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
   if (done < rows.size())
     out += "; the rest needs about " + number(rest / 3600.0, "%.3g") +
            " core-hours at the pace so far (the mean wall time per simulated second of the "
-           "finished realizations, or of the partial ones if none has finished)";
+           "finished realizations of the same engine, r and chi, or of its partial ones if none "
+           "has finished)";
   out += ".\n";
   // The energy audit, where the summaries have it: a flagged collision is an engine defect.
   int audited = 0;

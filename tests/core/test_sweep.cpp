@@ -389,20 +389,32 @@ TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
   EXPECT_EQ(rows[4].progress, Progress::kOtherSettings);
   EXPECT_NE(rows[4].why.find("settle_time"), std::string::npos) << rows[4].why;
   EXPECT_EQ(rows[5].progress, Progress::kDone);
-  // Pace: the finished ones, 10, 20 and 30 wall s over 2 s each: 10 s per simulated second.
-  // Partial to redo, not started, other settings: 3 x 2 s x 10 s/s.
-  EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 60.0);
+  // Pace, per cell: the finished ones, 10 and 20 wall s over 2 s each at chi = 0 (7.5 s per
+  // simulated second), 30 over 2 s at chi = 0.4 (15). Partial to redo (chi = 0), not started and
+  // other settings (chi = 0.4): 2 x 7.5 + 2 x 2 x 15.
+  EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 75.0);
   write(runs / "box2d_r0.4_chi0_1" / "checkpoint.cbor", "a checkpoint");
   rows = sweep_status(*plan, out);
   EXPECT_EQ(rows[1].progress, Progress::kPartialResumable);
-  EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 1.5 * 10.0 + 40.0);  // the 1.5 s left of #1
+  EXPECT_DOUBLE_EQ(remaining_core_seconds(rows), 1.5 * 7.5 + 60.0);  // the 1.5 s left of #1
   const std::string table = status_table(rows);
   EXPECT_NE(table.find("| box2d_r0.4_chi0_1 | partial, resumable | 0.5 of 2 | "), std::string::npos)
       << table;
   EXPECT_NE(table.find("| box2d_r0.4_chi0.4_0 | not started | - of 2 | - |"), std::string::npos)
       << table;
   EXPECT_NE(table.find("3 of 6 realizations done; 90 wall seconds"), std::string::npos) << table;
-  EXPECT_NE(table.find("about 0.0153 core-hours"), std::string::npos) << table;  // 55 s
+  EXPECT_NE(table.find("about 0.0198 core-hours"), std::string::npos) << table;  // 71.25 s
+  // A cell with no pace of its own (none of its realizations has a summary) takes the sweep's,
+  // here that of the two finished at chi = 0.
+  {
+    auto unstarted = rows;
+    for (auto& r : unstarted)
+      if (r.name.rfind("box2d_r0.4_chi0.4_", 0) == 0) {
+        r.reached = r.wall = std::nan("");
+        r.progress = Progress::kNotStarted;
+      }
+    EXPECT_DOUBLE_EQ(remaining_core_seconds(unstarted), 1.5 * 7.5 + 3 * 2.0 * 7.5);
+  }
   // Box2D summaries have no energy audit, so the table says nothing of it; event-driven ones
   // (edited in here) name the realizations whose collisions added energy.
   EXPECT_EQ(table.find("Energy audit"), std::string::npos) << table;
