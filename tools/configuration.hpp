@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,11 @@ std::vector<std::string> other_engine_assignments(const std::vector<std::string>
 /// "section.key = A in a_name, B in b_name" (a missing key reads "(absent)"); "" if none.
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
                              const std::string& a_name, const std::string& b_name);
+
+/// `j`, a settings tree of SettingsRegistry::to_json(), without the sections of the engines not in
+/// `used`: a default changed in an engine that a sweep (or a realization) does not run must not
+/// make it look like another sweep, nor its checkpoints like another run's.
+nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::string>& used);
 
 /// An engine of the configured kind built from `scene`.
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,

@@ -9,6 +9,7 @@
 #include <functional>
 #include <iterator>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -92,8 +93,11 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     nlohmann::json recorded = Configuration().registry.to_json();  // see CheckpointMismatch
     recorded["run"].erase("out");
     recorded.merge_patch(cp.at("settings"));
-    const std::string diff =
-        first_difference(recorded, settings, "the checkpoint", (dir / "config.ini").string());
+    // The other engine's settings do not act on this run (nor do they in run_state).
+    const std::set<std::string> used{settings["run"]["engine"].get<std::string>()};
+    const std::string diff = first_difference(
+        without_other_engines(recorded, used), without_other_engines(settings, used),
+        "the checkpoint", "the configuration it is resumed with");
     if (!diff.empty())
       throw CheckpointMismatch(where + " was written with other settings (" + diff +
                                "): continue it with the configuration and the clogsim that "

@@ -10,6 +10,8 @@
 // that DIR may be moved or mounted elsewhere). Anything else is removed and run again.
 #include "tools/sweep.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -65,14 +67,6 @@ nlohmann::json comparable(nlohmann::json j) {
     const auto dot = key.find('.');
     if (j.contains(key.substr(0, dot))) j[key.substr(0, dot)].erase(key.substr(dot + 1));
   }
-  return j;
-}
-
-/// `j` without the settings sections of the engines not in `used`: a default changed in an engine
-/// that a sweep (or a realization) does not run must not make it look like another sweep.
-nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::string>& used) {
-  for (const char* engine : {"box2d", "edmd"})
-    if (!used.count(engine)) j.erase(engine);
   return j;
 }
 
@@ -371,10 +365,53 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
   return missing;
 }
 
+namespace {
+
+/// One process per realization: two sweeps into one DIR (the same command started twice, a
+/// re-queued Slurm task beside the one still running, shards of different N) would otherwise
+/// resume from each other's checkpoints, or clear each other's folders, and interleave their
+/// files. An flock on runs/<name>.lock, released when the process ends however it ends (on a
+/// shared file system, as far as it supports locks: NFS does, through fcntl locks).
+class RunLock {
+ public:
+  explicit RunLock(const fs::path& path) : fd_(open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+    held_ = flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
+  ~RunLock() { close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_;
+  bool held_ = false;
+};
+
+}  // namespace
+
 int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path& dir,
                    const std::atomic<bool>* stop) {
   const fs::path run = dir / "runs" / item.name;
   try {
+    fs::create_directories(dir / "runs");
+    const RunLock lock(dir / "runs" / (item.name + ".lock"));
+    if (!lock.held()) {
+      std::fprintf(stderr,
+                   "clogsim sweep: %s: another process is running it (it holds %s): left to "
+                   "that one; run this sweep again once it has ended\n",
+                   item.name.c_str(), (dir / "runs" / (item.name + ".lock")).c_str());
+      return 1;
+    }
+    // Read again under the lock: another process may have finished it since the sweep listed it.
+    std::string why;
+    const RunState state = run_state(plan, item, dir, &why);
+    if (state == RunState::kComplete) return 0;
+    if (state == RunState::kMismatch)  // hours of another configuration's run, maybe
+      throw SettingsError(run.string() + " was run with other settings (" + why +
+                          "): it is kept as it is; remove it to redo it with these settings, or "
+                          "continue it with the clogsim and the config that wrote it");
     Configuration config;
     plan.configure(item, config, run);
     config.validate();
@@ -546,8 +583,9 @@ const char* kSweepHelp =
     "each in DIR/runs/<engine>_r<r>_chi<chi>_<i>/, then writes DIR/results.csv (one row per\n"
     "realization; every column but the last, wall_seconds, is reproducible). Re-running the same\n"
     "command resumes: complete realizations are kept, the others redone (edmd realizations\n"
-    "continue from their last checkpoint, every simulated second; one whose checkpoint was\n"
-    "written with other settings fails with the setting named, and its folder is kept).\n"
+    "continue from their last checkpoint, every simulated second). A realization run, or\n"
+    "checkpointed, with other settings fails with the setting named, and its folder is kept;\n"
+    "one that another process is running (it holds DIR/runs/<name>.lock) is left to it.\n"
     "\n"
     "SWEEP_CONFIG is a run config (clogsim config) plus a section\n"
     "  [sweep]\n"

@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -281,8 +282,9 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
 // Off a terminal (the log here), --log-every prints how far each running realization has got.
 // An edmd realization stopped in flight (here: the stop flag, set once its first checkpoint is
 // on disk) continues from the checkpoint when the sweep runs it again, to the same files as a
-// realization that was not stopped; a checkpoint of other settings is left alone (an error), and a
-// damaged one makes it start again from scratch.
+// realization that was not stopped; a checkpoint of other settings is left alone (an error), one
+// that differs only in the other engine's settings is continued, and a damaged one makes it start
+// again from scratch.
 TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
   const fs::path dir = scratch("edmd_resume");
   const fs::path ini = write(dir / "tiny.ini",
@@ -318,7 +320,10 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
                                                [](auto& s) { s["edmd"]["sleep_speed"] = 2e-3; });
   EXPECT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 1);
   EXPECT_EQ(slurp(run / "egress.csv"), egress_cut);
-  write(run / "checkpoint.cbor", cp_bytes);
+  // One that differs only in the other engine's settings (a Box2D default changed since it was
+  // written) continues, as run_state lets the realization count as the sweep's.
+  test_support::write_checkpoint_with_settings(run / "checkpoint.cbor", cp_bytes,
+                                               [](auto& s) { s["box2d"]["time_step"] = 5e-4; });
 
   ASSERT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 0);
   for (const char* f : {"egress.csv", "arches.jsonl"})
@@ -330,6 +335,44 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
   std::ofstream(run / "checkpoint.cbor") << "not cbor";
   ASSERT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 0);
   EXPECT_EQ(slurp(run / "egress.csv"), slurp(whole / "egress.csv"));
+  fs::remove_all(dir);
+}
+
+// A realization that another process is running (it holds runs/<name>.lock) is left to it, and a
+// folder run with other settings is kept, complete or not: neither is cleared nor redone.
+TEST(Sweep, ARunningOrForeignRealizationIsLeftAlone) {
+  const fs::path dir = scratch("left_alone");
+  const fs::path ini =
+      write(dir / "tiny.ini",
+            "[run]\nduration = 0.3\n[experiment]\nn_disks = 20\nsettle_time = 0.3\n"
+            "[sweep]\nengines = box2d\nsize_ratios = 0.4\nmixing_ratios = 0\nrealizations = 1\n"
+            "base_seed = 7\n");
+  const auto plan = SweepPlan::load(ini);
+  const SweepItem& item = plan->items().at(0);
+  const fs::path out = dir / "out", run = out / "runs" / item.name;
+  fs::create_directories(out / "runs");
+  {
+    const int fd = ::open((out / "runs" / (item.name + ".lock")).c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+    EXPECT_EQ(run_sweep_item(*plan, item, out, nullptr), 1);
+    EXPECT_FALSE(fs::exists(run)) << "a realization held by another process was started";
+    close(fd);
+  }
+  ASSERT_EQ(run_sweep_item(*plan, item, out, nullptr), 0);
+  ASSERT_EQ(run_state(*plan, item, out), RunState::kComplete);
+
+  // As if run under another kick period: an error, and the complete run is not redone.
+  std::string config = slurp(run / "config.ini");
+  const auto at = config.find("kick_period = ");
+  ASSERT_NE(at, std::string::npos);
+  config.replace(at, config.find('\n', at) - at, "kick_period = 0.2");
+  write(run / "config.ini", config);
+  const std::string summary = slurp(run / "summary.json");
+  ASSERT_EQ(run_state(*plan, item, out), RunState::kMismatch);
+  EXPECT_EQ(run_sweep_item(*plan, item, out, nullptr), 1);
+  EXPECT_EQ(slurp(run / "summary.json"), summary);
+  EXPECT_EQ(slurp(run / "config.ini"), config);
   fs::remove_all(dir);
 }
 
