@@ -89,8 +89,7 @@ int arch_finder_command(const std::vector<std::string>& args) {
     const std::vector<ClogState> clogs = read_clogs(dir / "arches.jsonl", disks, true);
     std::vector<double> radii;
     for (const auto& p : disks.properties) radii.push_back(p.radius);
-    // The wall skin the run's engine gave the arch finder (Engine::wall_skin).
-    const double skin = config.run.engine == "box2d" ? config.box2d.edge_radius : 0.0;
+    const double skin = wall_skin_of(config);  // what the run's engine gave its arch finder
     for (double tol : tolerances) {
       int same = 0, other = 0, none = 0, first = -1;
       double first_time = 0.0;

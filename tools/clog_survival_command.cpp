@@ -176,9 +176,19 @@ int clog_survival_command(const std::vector<std::string>& args) {
     throw SettingsError("'" + dir.string() +
                         "' is not a run folder (it needs config.ini and arches.jsonl)");
   config.registry.load_ini(dir / "config.ini");
+  const double run_skin = wall_skin_of(config);
   if (vm.count("engine")) config.registry.set("run.engine", vm["engine"].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
   config.validate();
+  // The run's walls held its arch from run_skin beyond their segments: on walls of another skin
+  // the arch's end disks stand off them (or in them), and the trial is not of the same clog.
+  if (const double trial_skin = wall_skin_of(config); trial_skin != run_skin)
+    std::cerr
+        << "clogsim clog-survival: warning: the run's walls acted " << run_skin
+        << " m beyond their segments (box2d.edge_radius on Box2D, 0 on edmd), the trial's act "
+        << trial_skin << " m: the disks of each arch that leaned on a hopper wall start up "
+        << "to " << std::abs(run_skin - trial_skin) << " m off it, or in it (a Box2D run "
+        << "with box2d.edge_radius = 0 has clogs that move between the engines as they are)\n";
   const ExperimentSettings& es = config.experiment;
   const double until = vm.count("for") ? vm["for"].as<double>() : es.clog_time;
   if (!(until > 0.0) || !std::isfinite(until))

@@ -79,6 +79,10 @@ nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::strin
   return j;
 }
 
+double wall_skin_of(const Configuration& config) {
+  return config.run.engine == "box2d" ? config.box2d.edge_radius : 0.0;
+}
+
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,
                                     const Scene& scene) {
   if (name == "box2d") return std::make_unique<Box2DEngine>(scene, config.box2d);

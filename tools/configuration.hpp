@@ -57,6 +57,10 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
 /// make it look like another sweep, nor its checkpoints like another run's.
 nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::string>& used);
 
+/// How far beyond their segments the configured engine's walls act [m], as its Engine::wall_skin()
+/// would say, without building one: Box2D's box2d.edge_radius, 0 for the event-driven engine.
+double wall_skin_of(const Configuration& config);
+
 /// An engine of the configured kind built from `scene`.
 std::unique_ptr<Engine> make_engine(const std::string& name, const Configuration& config,
                                     const Scene& scene);

@@ -197,5 +197,29 @@ TEST(ClogSurvival, SeparatesOverlappingDisksForTheEventDrivenEngine) {
   EXPECT_EQ(none[0].moved, 0.0);
 }
 
+// A Box2D run's walls act box2d.edge_radius beyond their segments: its clogs set up on walls of
+// another skin (the event-driven engine's, none) are not the same clogs, and the command says so.
+TEST(ClogSurvival, WarnsWhenTheTrialsWallsHaveAnotherSkinThanTheRuns) {
+  const fs::path dir = staged_run("skin", 0.0, 1.0);
+  Configuration config;
+  config.registry.load_ini(dir / "config.ini");
+  config.registry.set("run.engine", "box2d");
+  std::ofstream(dir / "config.ini") << config.registry.to_ini();
+  auto warning = [&](std::vector<std::string> args) {
+    args.insert(args.end(), {"--for", "0.05", "--out", (dir / "o.csv").string()});
+    args.insert(args.begin(), dir.string());
+    testing::internal::CaptureStderr();
+    run_trials(args);
+    return testing::internal::GetCapturedStderr();
+  };
+  const std::string to_edmd = warning({"--engine", "edmd"});
+  EXPECT_NE(to_edmd.find("the run's walls acted 0.01 m beyond their segments"), std::string::npos)
+      << to_edmd;
+  EXPECT_NE(to_edmd.find("the trial's act 0 m"), std::string::npos) << to_edmd;
+  EXPECT_EQ(warning({}).find("warning"), std::string::npos);  // on Box2D, its own skin
+  EXPECT_NE(warning({"--set", "box2d.edge_radius=0.005"}).find("the trial's act 0.005 m"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace clogsim
