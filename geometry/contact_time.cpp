@@ -237,8 +237,13 @@ double disk_point_time(const Vec2& p, const Vec2& v, const Vec2& g, double radiu
 }
 
 double crossing_time(double x0, double v, double a, double x_line) {
-  return std::min(crossing_time_directed(x0, v, a, x_line, +1),
-                  crossing_time_directed(x0, v, a, x_line, -1));
+  // Through the line either way, strictly after t = 0 (not crossing_time_directed's convention,
+  // which counts a centre on the line moving away from it as leaving now).
+  auto through = [&](double s) {
+    const double t = descending_root(-0.5 * s * a, -s * v, s * (x_line - x0));
+    return t > 0.0 ? t : kNever;
+  };
+  return std::min(through(1.0), through(-1.0));
 }
 
 }  // namespace clogsim::geometry

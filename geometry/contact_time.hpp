@@ -104,11 +104,18 @@ double disk_point_time(const Vec2& p, const Vec2& v, const Vec2& g, double radiu
 /// away, this is the next crossing if the parabola comes back, not 0. kNever if none.
 double crossing_time(double x0, double v, double a, double x_line);
 
-/// Like crossing_time, but only crossings in one direction: direction > 0 means x increasing
-/// through x_line, direction < 0 decreasing. Use it for cell boundaries: after a disk is moved into
-/// a new cell at a crossing, round-off may leave its centre 1 ulp on the old side, and the
-/// undirected crossing_time would then report the same crossing again ~1e-17 s later; asking for
-/// "leaving the new cell through this boundary" (the direction away from the cell) does not.
+/// Leaving through a line in one direction (direction > 0: x increasing through x_line, < 0:
+/// decreasing), for cell boundaries and the exit line, with the 'approaching' convention of the
+/// contact kernels applied to the gap G(t) = s (x_line - x(t)), s the direction's sign: the
+/// earliest t >= 0 at which the centre is on the line or beyond it and moving further (or at rest
+/// there and accelerated further). So a centre on the line, or beyond it by round-off, that moves
+/// or falls away leaves now (t = 0); one that moves back from beyond it crosses again when it
+/// comes back out (or at the vertex of its parabola, if that turns it while still beyond). After a
+/// disk is moved into a new cell at a crossing, round-off may leave its centre 1 ulp on the old
+/// side, moving into the new cell: asked for leaving the new cell (the direction away from it),
+/// this gives its return, not the crossing just made; and if a collision then sends it back
+/// before it has moved that ulp, it leaves the new cell at once instead of staying linked to a
+/// cell it is no longer in (where it would miss the walls and disks of the cells it then crosses).
 inline double crossing_time_directed(double x0, double v, double a, double x_line, int direction);
 
 /// Smallest root >= 0 of a t^2 + b t + c, by the stable formula (q = -(b + sign(b) sqrt(disc))/2,
@@ -141,9 +148,17 @@ inline double descending_root(double a, double b, double c) {
 
 inline double crossing_time_directed(double x0, double v, double a, double x_line, int direction) {
   if (direction == 0) return kNever;
-  // Gap G(t) = s (x_line - x(t)) > 0 before the crossing in direction s, decreasing through it.
+  // Gap G(t) = A t^2 + b t + c = s (x_line - x(t)): > 0 before the line, decreasing through it.
   const double s = direction > 0 ? 1.0 : -1.0;
-  const double t = descending_root(-0.5 * s * a, -s * v, s * (x_line - x0));
+  const double A = -0.5 * s * a, b = -s * v, c = s * (x_line - x0);
+  if (c <= 0.0) {                                             // on the line or beyond it
+    if (b < 0.0 || (b == 0.0 && A < 0.0)) return 0.0;         // moving, or accelerated, further out
+    if (!(A < 0.0)) return kNever;                            // moving back, and never turned
+    const double vertex = -b / (2.0 * A);                     // G' = 0 there, G'' < 0
+    if (c + (b + A * vertex) * vertex <= 0.0) return vertex;  // turned while still beyond
+  }
+  // Before the line (or back in before turning): the crossing of the descending root.
+  const double t = descending_root(A, b, c);
   return t > 0.0 ? t : kNever;  // kNever is +inf, so it passes through
 }
 

@@ -70,6 +70,56 @@ TEST(EdmdEngine, BallDroppedOnFloor) {
 
 // Two disks head-on without gravity: momentum conserved, the energy lost is (1 - e^2) of the
 // kinetic energy of the relative motion.
+// The cell grid's rows are 2 R (1 + 1e-6) high from the scene's lowest point less one row
+// (edmd_setup.cpp). A disk at rest exactly on a row boundary, linked to the cell above, used to
+// fall through the floor: its downward crossing was at t = 0, which was refused, so it never left
+// the cell above and never saw the floor's cell.
+TEST(EdmdEngine, ADiskOnACellBoundaryLandsOnTheFloor) {
+  const double r = 0.5, row = 2.0 * r * (1.0 + 1e-6);
+  for (const double y : {row, std::nextafter(row, 0.0), std::nextafter(row, 2.0), 2.0 * row}) {
+    Scene s;
+    s.walls.push_back({{Vec2(-1, 0), Vec2(1, 0)}, false});
+    add_disk(s, r, Vec2(0.0, y));
+    EdmdEngine eng(s, validating());
+    eng.advance(1.0);
+    EXPECT_NEAR(eng.state(0).position.y(), r, 1e-6) << "dropped from y = " << y;
+    EXPECT_GE(events_of(eng, "disk-wall"), 1);
+  }
+}
+
+// A disk bouncing between two walls where its contact with one of them falls within ulps of a cell
+// boundary: the bounce reverses it right after (or before) the crossing, with its centre on the
+// boundary or an ulp beyond it. It used to stay linked to the cell it had left and fly through
+// the other wall (2 of 12 such disks).
+TEST(EdmdEngine, ABounceOnACellBoundaryKeepsTheDiskBetweenTheWalls) {
+  const double r = 0.5, side = 2.0 * r * (1.0 + 1e-6);
+  const double boundary = -side + 3.0 * side;  // the grid starts one cell below x = 0
+  int runs = 0;
+  for (int ulps = -2; ulps <= 2; ++ulps) {
+    double contact = boundary;
+    for (int k = 0; k < std::abs(ulps); ++k) contact = std::nextafter(contact, ulps * 10.0);
+    for (const double speed : {108.28444469894649, 250.5, 777.125}) {
+      for (const double x0 : {0.6, 1.2, 1.745604016598802}) {
+        Scene s;
+        s.gravity = Vec2::Zero();
+        s.material.restitution = 1.0;
+        s.material.friction = 0.0;
+        s.walls.push_back({{Vec2(0, -1), Vec2(0, 1)}, false});
+        s.walls.push_back({{Vec2(contact + r, -1), Vec2(contact + r, 1)}, false});
+        add_disk(s, r, Vec2(x0, 0.0), Vec2(speed, 0.0));
+        EdmdEngine eng(s, validating());
+        eng.advance(0.5);
+        const double x = eng.state(0).position.x();
+        EXPECT_TRUE(x >= r * (1 - 1e-9) && x <= contact * (1 + 1e-15))
+            << "x = " << x << ", contact " << ulps << " ulps from the boundary, v = " << speed
+            << ", x0 = " << x0;
+        ++runs;
+      }
+    }
+  }
+  EXPECT_EQ(runs, 45);
+}
+
 TEST(EdmdEngine, HeadOnCollision) {
   Scene s;
   s.gravity = Vec2::Zero();

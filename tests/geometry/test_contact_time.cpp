@@ -426,5 +426,22 @@ TEST(CrossingTime, DirectedIgnoresTheCrossingJustMade) {
   EXPECT_EQ(crossing_time_directed(0.0, 1.0, 0.0, 1.0, 0), kNever);
 }
 
+TEST(CrossingTime, DirectedLeavesNowFromTheLineOrBeyondIt) {
+  // On the line, or an ulp beyond it (a crossing's round-off), moving or falling further: now.
+  const double below = std::nextafter(1.0, 0.0);
+  EXPECT_EQ(crossing_time_directed(1.0, -1.0, 0.0, 1.0, -1), 0.0);
+  EXPECT_EQ(crossing_time_directed(1.0, 0.0, -kG, 1.0, -1), 0.0);  // at rest on it, falling
+  EXPECT_EQ(crossing_time_directed(below, -1.0, -kG, 1.0, -1), 0.0);
+  EXPECT_EQ(crossing_time_directed(std::nextafter(1.0, 2.0), 1.0, 0.0, 1.0, +1), 0.0);
+  // Beyond it, moving back but turned by gravity before it is back: at the vertex.
+  EXPECT_NEAR(crossing_time_directed(1.0 - 1e-9, 1e-6, -kG, 1.0, -1), 1e-6 / kG, 1e-20);
+  // On it at rest, or accelerated back in: never (no ping-pong between the two cells).
+  EXPECT_EQ(crossing_time_directed(1.0, 0.0, 0.0, 1.0, -1), kNever);
+  EXPECT_EQ(crossing_time_directed(1.0, 0.0, 0.0, 1.0, +1), kNever);
+  EXPECT_EQ(crossing_time_directed(1.0, 0.0, -kG, 1.0, +1), kNever);
+  // The undirected kernel keeps counting only crossings strictly after t = 0.
+  EXPECT_EQ(crossing_time(1.0, 0.0, -kG, 1.0), kNever);
+}
+
 }  // namespace
 }  // namespace clogsim::geometry
