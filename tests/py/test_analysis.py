@@ -400,6 +400,24 @@ class CrosscheckTest(unittest.TestCase):
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)
         self.assertEqual(res.returncode, 2)
         self.assertIn("box2d r = 1, chi = 0, realization 0 is also in", res.stderr)
+        # Two folders that run one engine must run it alike: their runs are pooled.
+        third = os.path.join(self.dir, "third")
+        os.makedirs(third)
+        half = len(edmd) // 2
+        write_results(other, make_sweep(other, "edmd")[:half])
+        write_results(third, make_sweep(third, "edmd")[half:])
+        with open(os.path.join(third, "sweep.ini"), "w") as f:
+            f.write(ini.format("edmd", "edmd", "5"))
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other,
+                       "--with", third)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        with open(os.path.join(third, "sweep.ini"), "w") as f:
+            f.write(ini.format("edmd", "edmd", "6"))
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other,
+                       "--with", third)
+        self.assertEqual(res.returncode, 2)
+        self.assertIn(f"--with {third}: edmd.time_step = 6 there, 5 in {other}: not the same "
+                      "edmd engine", res.stderr)
         # A sweep with no finished run yet adds nothing; a folder that is no sweep is refused.
         write_results(other, [])
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir, "--with", other)

@@ -299,9 +299,11 @@ def survival_figure(results, engines, figures_dir, runs):
     return cd.save_figure(fig, figures_dir, "crosscheck_survival")
 
 
-def sweep_settings(directory):
-    """{section.key: value} of directory/sweep.ini (the resolved config a sweep writes) without
-    the per-sweep [sweep] section and the engines' own sections; None if there is none."""
+ENGINES = ("box2d", "edmd")
+
+
+def read_sweep_ini(directory):
+    """The parsed directory/sweep.ini (the resolved config a sweep writes), or None."""
     import configparser
     path = os.path.join(directory, "sweep.ini")
     if not os.path.isfile(path):
@@ -311,18 +313,48 @@ def sweep_settings(directory):
         ini.read(path)
     except configparser.Error as e:
         raise cd.DataError(f"{path} cannot be read: {e}") from None
+    return ini
+
+
+def sweep_settings(directory):
+    """{section.key: value} of directory/sweep.ini without the per-sweep [sweep] section and the
+    engines' own sections; None if there is none."""
+    ini = read_sweep_ini(directory)
+    if ini is None:
+        return None
     return {f"{sec}.{k}": v.strip() for sec in ini.sections()
-            if sec not in ("sweep", "box2d", "edmd") for k, v in ini[sec].items()}
+            if sec not in ("sweep",) + ENGINES for k, v in ini[sec].items()}
+
+
+def engine_settings(directory):
+    """{engine: {section.key: value}}: the own settings of each engine that directory/sweep.ini
+    runs (its [sweep] engines); {} if there is no sweep.ini."""
+    ini = read_sweep_ini(directory)
+    if ini is None or not ini.has_section("sweep"):
+        return {}
+    runs = {e.strip() for e in ini["sweep"].get("engines", "").split(",")}
+    return {e: {f"{e}.{k}": v.strip() for k, v in ini[e].items()}
+            for e in ENGINES if e in runs and ini.has_section(e)}
+
+
+def first_difference(a, b):
+    """The first key named by both settings dicts whose values differ, or None (a key only one
+    names is skipped: an older clogsim wrote it, with that setting at its default)."""
+    return next((k for k in sorted(set(a) & set(b)) if a[k] != b[k]), None)
 
 
 def load_runs(out_dir, with_dirs):
     """The runs of out_dir and of every sweep folder of --with, checked to be one experiment:
     the same settings but the engines' own (a key that only one sweep.ini names is skipped: an
-    older clogsim wrote it, with that setting at its default), no run twice, and one seed per
-    (r, chi, realization) whatever the engine (the same deposits and kicks)."""
+    older clogsim wrote it, with that setting at its default), the same own settings of an engine
+    among the folders that run it, no run twice, and one seed per (r, chi, realization) whatever
+    the engine (the same deposits and kicks)."""
     runs = cd.load_sweep(out_dir)
     origin = {cd.key(x.engine, x.r, x.chi, x.realization): out_dir for x in runs}
     base = sweep_settings(out_dir)
+    # The folders that run one engine pool its runs: they must run it with the same settings
+    # (a tc = 1e-6 sweep beside a tc = 1e-7 one is another engine).
+    own = {e: (out_dir, s) for e, s in engine_settings(out_dir).items()}
     for d in with_dirs:
         if not os.path.isfile(os.path.join(d, "sweep.ini")):
             raise cd.DataError(f"--with {d}: no sweep.ini there (not a `clogsim sweep` folder)")
@@ -337,10 +369,16 @@ def load_runs(out_dir, with_dirs):
             continue
         theirs = sweep_settings(d)
         if base is not None and theirs is not None:
-            for k in sorted(set(base) & set(theirs)):
-                if base[k] != theirs[k]:
-                    raise cd.DataError(f"--with {d}: {k} = {theirs[k]} there, {base[k]} in "
-                                       f"{out_dir}: not the same experiment")
+            k = first_difference(base, theirs)
+            if k is not None:
+                raise cd.DataError(f"--with {d}: {k} = {theirs[k]} there, {base[k]} in "
+                                   f"{out_dir}: not the same experiment")
+        for e, mine in engine_settings(d).items():
+            where, first = own.setdefault(e, (d, mine))
+            k = first_difference(first, mine)
+            if k is not None:
+                raise cd.DataError(f"--with {d}: {k} = {mine[k]} there, {first[k]} in {where}: "
+                                   f"not the same {e} engine, and its runs cannot be pooled")
         for x in more:
             k = cd.key(x.engine, x.r, x.chi, x.realization)
             if k in origin:
