@@ -114,7 +114,8 @@ nlohmann::json EdmdEngine::save_state() const {
           {"other_counters",
            {stale_, rejected_, predictions_, sleeps_, wakes_, lifts_, elastic_tc_, kicks_, nudges_,
             jams_, forced_sleeps_}},
-          {"energy_audit", {energy_gains_, largest_energy_gain_}}};
+          {"energy_audit", {energy_gains_, largest_energy_gain_}},
+          {"forced_unsupported", forced_unsupported_}};
 }
 
 void EdmdEngine::restore_state(const nlohmann::json& s) {
@@ -199,6 +200,8 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       energy_gains_ = s.at("energy_audit").at(0).get<long long>();
       largest_energy_gain_ = s.at("energy_audit").at(1).get<double>();
     }
+    // Likewise for checkpoints from before this counter (0e266f1 and earlier).
+    forced_unsupported_ = s.value("forced_unsupported", 0LL);
   } catch (const nlohmann::json::exception& e) {
     refuse(std::string("the state is incomplete or malformed: ") + e.what());
   }

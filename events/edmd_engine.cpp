@@ -80,6 +80,9 @@
 //    off it vertically by the lift if gravity pushes it in (it may also sleep); still jammed after
 //    twice the limit, it is locked in its cage and falls asleep without the support test
 //    ("forced_sleeps"; needs sleeping on). Counted as "jams": ~20 per kick in the 250-disk test.
+//    Its cage may hold awake disks, which can move away: a forced sleeper that the support test
+//    (walls, corners, sleepers) would not hold is counted ("forced_sleeps_unsupported"); it stays
+//    where it is until something wakes it (a kick, an impact above wake_speed, a wake cascade).
 //  * STALL GUARD (edmd.stall_events, edmd.stall_time): more than stall_events events while time
 //    advances by less than stall_time throws std::runtime_error naming the last events.
 // Without gravity nothing sleeps (nothing needs support).

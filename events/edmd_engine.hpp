@@ -206,7 +206,8 @@ class EdmdEngine final : public Engine {
   // counters
   std::array<long long, kNumEventKinds> executed_{};
   long long stale_ = 0, rejected_ = 0, predictions_ = 0, sleeps_ = 0, wakes_ = 0, lifts_ = 0,
-            elastic_tc_ = 0, kicks_ = 0, nudges_ = 0, jams_ = 0, forced_sleeps_ = 0;
+            elastic_tc_ = 0, kicks_ = 0, nudges_ = 0, jams_ = 0, forced_sleeps_ = 0,
+            forced_unsupported_ = 0;  // forced sleeps of disks the support test would not hold
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
   double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };

@@ -132,6 +132,7 @@ nlohmann::json EdmdEngine::counters() const {
           {"nudges", nudges_},
           {"jams", jams_},
           {"forced_sleeps", forced_sleeps_},
+          {"forced_sleeps_unsupported", forced_unsupported_},
           {"energy_gains", energy_gains_},
           {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},

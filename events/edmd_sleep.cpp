@@ -29,6 +29,8 @@ void EdmdEngine::force_sleep(int i) {
   Disk& d = disks_[i];
   if (d.asleep || settings_.sleep_speed <= 0.0) return;
   ++forced_sleeps_;
+  ++stamp_;  // no sleep group: the support of walls, corners and sleepers only
+  if (!supported(i)) ++forced_unsupported_;
   fall_asleep(i);
   for_neighbour_disks(d.cell, [&](int j) {
     if (j != i && !disks_[j].asleep) predict(j);

@@ -378,6 +378,29 @@ TEST(EdmdEngine, InstantTimeSetsTheCrashBarrierWindow) {
   EXPECT_THROW(bad.validate_settings(), SettingsError);
 }
 
+// With instant_time = 1e-3 s the lift's hops jam, and a disk still jammed after twice
+// instant_collisions of them is forced asleep without the support test. On a floor the support
+// test puts it to sleep first; on a slope it could only slide down, the forced sleep freezes it
+// there, and the counter "forced_sleeps_unsupported" says so.
+TEST(EdmdEngine, AForcedSleepTheSupportTestWouldNotHoldIsCounted) {
+  for (const double theta : {0.0, 0.3}) {
+    Scene s;
+    s.material.friction = 0.1;  // below tan 0.3: on the slope it slides
+    const Vec2 dir(std::cos(theta), -std::sin(theta)), nrm(std::sin(theta), std::cos(theta));
+    s.walls.push_back({{Vec2(0, 0), 10.0 * dir}, false});
+    add_disk(s, kRo, 0.5 * dir + kRo * nrm);
+    EdmdSettings set;
+    set.instant_time = 1e-3;
+    EdmdEngine eng(s, set);
+    eng.advance(0.5);
+    const auto c = eng.counters();
+    EXPECT_EQ(c["forced_sleeps"].get<long long>(), theta > 0.0 ? 1 : 0) << "theta " << theta;
+    EXPECT_EQ(c["forced_sleeps_unsupported"].get<long long>(), theta > 0.0 ? 1 : 0)
+        << "theta " << theta;
+    EXPECT_EQ(c["asleep_now"].get<long long>(), 1) << "theta " << theta;
+  }
+}
+
 // A stack of two on a removable lid: it sleeps; removing the lid wakes both (cascade) and they
 // fall.
 TEST(EdmdEngine, RemoveWallWakesTheStack) {
