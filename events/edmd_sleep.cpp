@@ -50,11 +50,14 @@ bool EdmdEngine::slow(const Disk& d) const {
 // awake slow support would otherwise have left.
 void EdmdEngine::try_sleep(int i) {
   Disk& d0 = disks_[i];
-  if (d0.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
   // The lift of this very collision does not count against sleeping (it only exists to keep an
-  // unsupported resting disk from colliding at t = 0 forever).
-  const Vec2 own = lift_disk_ == i ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
+  // unsupported resting disk from colliding at t = 0 forever). Taken here, before any return: a
+  // lift left over (by a disk the collision forced asleep) would be taken off the velocity of
+  // that disk's next collision.
+  const bool lifted = lift_disk_ == i;
   lift_disk_ = -1;
+  if (d0.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
+  const Vec2 own = lifted ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
   if (!(own.norm() < settings_.sleep_speed &&
         std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
     return;
