@@ -187,13 +187,27 @@ class AnalyzeTest(unittest.TestCase):
         self.assertIn("| 0.4 | 0.4 | 4 | 4 | 0.400, 0.250 | 3 |", report)
         self.assertIn("| 1 | 0.4 | 0 | - | - | - |", report)  # no integrity recorded
 
-    def test_missing_run_folders_are_reported_not_fatal(self):
+    def test_missing_run_folders_and_files_are_reported_not_fatal(self):
         import shutil
         shutil.rmtree(os.path.join(self.dir, "runs", "box2d_r1_chi0.4_1"))
         res = run_tool(ANALYZE, self.dir)
         self.assertEqual(res.returncode, 0, res.stderr)
         with open(os.path.join(self.dir, "report.md")) as f:
-            self.assertIn("**1 run folder(s) missing**", f.read())
+            self.assertIn("**1 run(s) lack data** under runs/ (what is missing is left out of "
+                          "the gaps and arches; flow rates come from results.csv): box2d r=1 "
+                          "chi=0.4 #1: run folder", f.read())
+        # A folder without its arches (or its exits) used to count as one without any.
+        os.remove(os.path.join(self.dir, "runs", "box2d_r0.4_chi0.4_2", "arches.jsonl"))
+        os.remove(os.path.join(self.dir, "runs", "box2d_r1_chi0_0", "egress.csv"))
+        for tool, report in ((ANALYZE, "report.md"), (CROSSCHECK, crosscheck.REPORT_NAME)):
+            args = [self.dir] if tool == ANALYZE else ["--report-only", "--out", self.dir]
+            res = run_tool(tool, *args)
+            self.assertEqual(res.returncode, 0, res.stderr)
+            with open(os.path.join(self.dir, report)) as f:
+                text = f.read()
+            self.assertIn("**3 run(s) lack data**", text)
+            self.assertIn("box2d r=0.4 chi=0.4 #2: arches.jsonl", text)
+            self.assertIn("box2d r=1 chi=0 #0: egress.csv", text)
 
     def test_a_sweep_without_pure_runs_or_only_pure_runs_is_analysed(self):
         for keep in (lambda row: row["chi"] > 0, lambda row: row["chi"] == 0):

@@ -433,16 +433,10 @@ class Analysis:
         return out
 
     def report(self):
-        missing = [x for x in self.runs if x.folder is None]
         lines = ["# clogsim sweep analysis", "",
                  f"Sweep folder: `{os.path.abspath(self.dir)}`; {len(self.runs)} runs in "
                  f"results.csv; engines: {', '.join(self.engines)}.", ""]
-        if missing:
-            lines += [f"**{len(missing)} run folder(s) missing** under runs/ (their gaps and "
-                      "arches are left out; flow rates come from results.csv): " +
-                      ", ".join(f"{x.engine} r={x.r:g} chi={x.chi:g} #{x.realization}"
-                                for x in missing[:10]) + (" ..." if len(missing) > 10 else ""),
-                      ""]
+        lines += cd.lacking_note(self.runs)
         lines += ["Q = all exits / duration, Q_tilde = exits of original disks / duration; "
                   "Q_P = median Q of the pure system (chi = 0, all its runs, whatever r). "
                   "Quantiles are linear interpolations between order statistics. Gaps are the "

@@ -115,6 +115,14 @@ class Run:
             self._gaps = original_gaps(self.folder) if self.folder else _empty()
         return self._gaps
 
+    def lacking(self) -> list:
+        """What of its data is not there: ["run folder"], or the files of it that are missing
+        (egress.csv: the gaps, arches.jsonl: the arches), [] if all is there."""
+        if not self.folder:
+            return ["run folder"]
+        return [f for f in ("egress.csv", "arches.jsonl")
+                if not os.path.isfile(os.path.join(self.folder, f))]
+
     def arches(self) -> list:
         """The removed arches (found ones only), as dicts from arches.jsonl."""
         if self._arches is None:
@@ -193,6 +201,20 @@ def load_sweep(directory: str) -> list[Run]:
     if not runs:
         raise NoFinishedRuns(f"{path}: no results (no finished run yet)")
     return runs
+
+
+def lacking_note(runs) -> list:
+    """Report lines (Markdown) naming the runs of results.csv whose folder or data files are
+    missing, whose gaps or arches are then left out (the flow rates come from results.csv); [] if
+    none is."""
+    short = [(x, x.lacking()) for x in runs if x.lacking()]
+    if not short:
+        return []
+    listed = "; ".join(f"{x.engine} r={x.r:g} chi={x.chi:g} #{x.realization}: "
+                       f"{', '.join(what)}" for x, what in short[:10])
+    return [f"**{len(short)} run(s) lack data** under runs/ (what is missing is left out of the "
+            "gaps and arches; flow rates come from results.csv): " + listed
+            + (" ..." if len(short) > 10 else ""), ""]
 
 
 def read_egress(folder: str):

@@ -416,6 +416,7 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
              + f": {len(runs)} runs.", ""]
     if lacking:
         lines += [f"**No results for {', '.join(lacking)}**: nothing to compare yet.", ""]
+    lines += cd.lacking_note([x for x in runs if x.engine in engines])
     lines += [
         "## Method", "",
         f"* Median Q_tilde per engine with a percentile-bootstrap 95 % interval: {resamples} "
