@@ -24,17 +24,34 @@ import crosscheck  # noqa: E402
 
 
 def finished(folder):
-    """{realization: Run} of the finished realizations of a sweep folder ({} if none yet)."""
+    """{realization: Run} of the finished realizations of a sweep folder of one cell (engine, r,
+    chi) ({} if none yet); a folder of several cells is refused (their realizations share
+    indices)."""
     try:
-        return {run.realization: run for run in cd.load_sweep(folder)}
+        runs = cd.load_sweep(folder)
     except cd.NoFinishedRuns:
         return {}
     except cd.DataError as e:
         sys.exit(f"paired.py: {e}")
+    cells = sorted({(run.engine, run.r, run.chi) for run in runs})
+    if len(cells) > 1:
+        listed = ", ".join(f"{e} r = {r:g} chi = {c:g}" for e, r, c in cells)
+        sys.exit(f"paired.py: {folder} holds {len(cells)} cells ({listed}): give sweep folders "
+                 "of one engine, r and chi")
+    return {run.realization: run for run in runs}
 
 
 def pairs(ref, other):
+    """The realizations finished in both, checked to be the same realizations: the same r, chi
+    and seed (so the same deposit and kicks)."""
     common = sorted(set(ref) & set(other))
+    for i in common:
+        x, y = ref[i], other[i]
+        if (x.r, x.chi) != (y.r, y.chi) or (x.seed is not None and y.seed is not None
+                                            and x.seed != y.seed):
+            sys.exit(f"paired.py: realization {i} is r = {x.r:g}, chi = {x.chi:g}, seed {x.seed} "
+                     f"in the reference and r = {y.r:g}, chi = {y.chi:g}, seed {y.seed} in the "
+                     "other sweep: not the same realizations")
     return common, [ref[i] for i in common], [other[i] for i in common]
 
 
