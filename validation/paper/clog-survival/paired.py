@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The paired sensitivity table of validation/README.md ("The other collapse parameters"): each
 on-edmd-SETTING.csv of FOLDER (default: edmd-pure-r1 beside this script) against the same
-(arch, trial) rows of FOLDER/on-edmd-default.csv, with Fisher's exact test on the broken trials.
+(arch, trial) rows of FOLDER/on-edmd-default.csv, with McNemar's exact test on the broken trials:
+a trial and its default share the state and the kicks, so the test is on the discordant pairs (the
+trials that broke in one and held in the other), two-sided binomial with p = 1/2.
 usage: /usr/bin/python3 paired.py [FOLDER]"""
 import csv
 import os
@@ -45,7 +47,7 @@ def broke(rows):
 def main():
     defaults = {key(r): r for r in load("default")}
     print("| EDMD setting | trials (states x kick sequences) | broke | states that broke | "
-          "the same trials at the defaults: broke | Fisher p | mean wall s per trial "
+          "the same trials at the defaults: broke | McNemar p | mean wall s per trial "
           "(defaults, same trials) | median drift of held arches [mm] |")
     print("|---|---|---|---|---|---|---|---|")
     for name, label in LABELS:
@@ -55,7 +57,13 @@ def main():
         ref = [defaults[key(r)] for r in rows]
         b, rb = broke(rows), broke(ref)
         states = sorted({int(r["arch"]) for r in rows if r["outcome"] == "broke"})
-        p = stats.fisher_exact([[b, len(rows) - b], [rb, len(ref) - rb]]).pvalue
+        only_here = sum(r["outcome"] == "broke" and q["outcome"] != "broke"
+                        for r, q in zip(rows, ref))
+        only_default = sum(q["outcome"] == "broke" and r["outcome"] != "broke"
+                           for r, q in zip(rows, ref))
+        discordant = only_here + only_default
+        p = (stats.binomtest(min(only_here, only_default), discordant, 0.5).pvalue
+             if discordant else 1.0)
         n_trials = len({r["trial"] for r in rows})
         n_states = len({r["arch"] for r in rows})
         wall = st.mean(float(r["wall_seconds"]) for r in rows)
