@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/run_output.hpp"
@@ -89,6 +90,23 @@ int simulate_command(const std::vector<std::string>& args) {
     throw SettingsError(file +
                         ": a periodic scene needs --engine edmd (the Box2D engine has no "
                         "periodic boxes)");
+  // Box2D's state lives on its step grid: at a T between two grid points it would be the state of
+  // the nearest one, reported as T's.
+  if (name == "box2d") {
+    const double dt = config.box2d.time_step, steps = until / dt;
+    std::ostringstream os;
+    os << "--until = " << vm["until"].as<std::string>() << " s is ";
+    if (!(steps < 9e15)) {
+      os << "beyond 9e15 steps of box2d.time_step = " << dt << " s";
+      throw SettingsError(os.str());
+    }
+    if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+      os << "not a whole number of Box2D steps (box2d.time_step = " << dt
+         << " s): its state would be that of t = " << std::round(steps) * dt
+         << " s; give a multiple of the step";
+      throw SettingsError(os.str());
+    }
+  }
   std::unique_ptr<Engine> engine;
   try {
     engine = make_engine(name, config, scene);
@@ -125,6 +143,12 @@ int simulate_command(const std::vector<std::string>& args) {
           " has left the range of floating-point numbers by t = " + std::to_string(engine->time()) +
           " s (a non-finite position, velocity, angle or spin); nothing was written");
   }
+  if (const auto c = engine->counters(); c.contains("capped") && c["capped"].get<long long>() > 0)
+    std::fprintf(stderr,
+                 "clogsim simulate: warning: Box2D capped a disk's motion at b2_maxTranslation or "
+                 "b2_maxRotation per step %lld times (counters \"capped\"): those disks moved "
+                 "slower than the physics says; a shorter box2d.time_step raises the caps\n",
+                 c["capped"].get<long long>());
   const nlohmann::json result = scene_result_json(scene, *engine);
   const std::string text = result.dump(2) + "\n";
   if (out.empty()) {

@@ -582,6 +582,57 @@ TEST(SceneCli, BadInputIsRefused) {
                  "a periodic scene needs --engine edmd");
 }
 
+// Box2D computes in single precision and caps a body's motion per step; it states its time on its
+// step grid. What it would run as something else is refused (it used to run a 1e-46 kg disk as
+// 1 kg, a disk at 3000 m/s at its cap of 2000, and to label the state of t = 1 ms as 1.4 ms).
+TEST(SceneCli, WhatBox2DWouldRunAsSomethingElseIsRefused) {
+  auto refused = [](json j, std::vector<std::string> more, const std::string& words) {
+    const std::string in = scene_file("clogsim_scene_b2_refused.json", j).string();
+    std::vector<std::string> args{in, "--engine", "box2d"};
+    args.insert(args.end(), more.begin(), more.end());
+    if (std::find(args.begin(), args.end(), "--until") == args.end())
+      args.insert(args.end(), {"--until", "0.01"});
+    EXPECT_REFUSED(cli_refusal(args), words);
+    // The event-driven engine runs the same scene (in double precision, with no step).
+    args[2] = "edmd";
+    EXPECT_EQ(cli_refusal(args), "ACCEPTED");
+  };
+  json tiny = floor_scene();
+  tiny["disks"][0]["mass"] = 1e-46;
+  refused(tiny, {},
+          "disk 0 mass = 1e-46 is beyond the single precision of the Box2D engine (as a float it "
+          "would be 0)");
+  json rough = floor_scene();
+  rough["material"]["friction"] = 1e39;
+  refused(rough, {}, "material.friction = 1e+39 is beyond the single precision");
+  json fast = floor_scene();
+  fast["disks"][0]["vx"] = 3000.0;
+  refused(fast, {},
+          "disk 0 starts at 3000 m/s and 0 rad/s: Box2D moves a body by at most "
+          "b2_maxTranslation = 2 m");
+  json spin = floor_scene();
+  spin["disks"][0]["omega"] = 3000.0;
+  refused(spin, {}, "per step of box2d.time_step = 0.001 s, and caps it there");
+  refused(floor_scene(), {"--until", "0.0014"},
+          "--until = 0.0014 s is not a whole number of Box2D steps (box2d.time_step = 0.001 s): "
+          "its state would be that of t = 0.001 s");
+  refused(floor_scene(), {"--until", "1e300"}, "--until = 1e300 s is beyond 9e15 steps");
+}
+
+// A disk that Box2D's per-step cap slows down is counted, and the command warns.
+TEST(SceneCli, Box2DsSpeedCapIsCountedAndReported) {
+  json j = floor_scene();
+  j["walls"] = json::array();
+  j["gravity"] = {0.0, -1e5};  // 2000 m/s, the cap at 1 ms, after 20 ms of fall
+  const std::string in = scene_file("clogsim_scene_b2_cap.json", j).string();
+  testing::internal::CaptureStderr();
+  const json out = run_cli({in, "--until", "0.05", "--engine", "box2d"}, "cap");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_GT(out["events"]["capped"].get<long long>(), 25);
+  EXPECT_NEAR(out["disks"][0]["vy"].get<double>(), -2000.0, 1.0);  // not the 5000 m/s of physics
+  EXPECT_NE(err.find("Box2D capped a disk's motion"), std::string::npos) << err;
+}
+
 // A disk in free fall (no floor under it) for 1e160 s falls 5e320 m, beyond the doubles: the
 // command fails and writes nothing, rather than a state of nulls.
 TEST(SceneCli, AStateBeyondTheRangeOfDoublesIsNotWritten) {

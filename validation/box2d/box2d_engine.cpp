@@ -3,7 +3,9 @@
 #include <box2d/box2d.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace clogsim {
 
@@ -29,6 +31,18 @@ namespace {
 b2Vec2 to_b2(const Vec2& v) {
   return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y()));
 }
+
+// Box2D computes in single precision: a scene value that is a finite double but not a finite float
+// (or, for a positive quantity, rounds to 0 as a float) would be run as something else (a mass of
+// 1e-46 kg became Box2D's default 1 kg; a friction of 1e39, infinity and then NaN).
+void check_float(double x, const std::string& what, bool positive) {
+  const float f = static_cast<float>(x);
+  if (std::isfinite(f) && (!positive || f > 0.0f)) return;
+  std::ostringstream os;
+  os << what << " = " << x << " is beyond the single precision of the Box2D engine (as a float it "
+     << "would be " << f << ")";
+  throw std::invalid_argument(os.str());
+}
 }  // namespace
 
 Box2DEngine::Box2DEngine(const Scene& scene, const Box2DSettings& settings)
@@ -36,6 +50,9 @@ Box2DEngine::Box2DEngine(const Scene& scene, const Box2DSettings& settings)
   if (scene.periodic) throw std::invalid_argument("the Box2D engine has no periodic boxes");
   if (scene.disks.size() != scene.initial.size())
     throw std::invalid_argument("scene: disks and initial states differ in number");
+  check_float(scene.gravity.x(), "gravity x", false);
+  check_float(scene.gravity.y(), "gravity y", false);
+  check_float(scene.material.friction, "material.friction", false);
   world_ = std::make_unique<b2World>(to_b2(scene.gravity));
   world_->SetAllowSleeping(settings_.allow_sleep);
   world_->SetWarmStarting(settings_.warm_starting);
@@ -64,6 +81,23 @@ Box2DEngine::Box2DEngine(const Scene& scene, const Box2DSettings& settings)
     if (!(p.radius > 0.0) || !(p.mass > 0.0) || !(p.inertia > 0.0))
       throw std::invalid_argument("scene: disk " + std::to_string(i) +
                                   " needs a positive radius, mass and inertia");
+    const std::string disk = "disk " + std::to_string(i) + " ";
+    check_float(p.radius, disk + "radius", true);
+    check_float(p.mass, disk + "mass", true);
+    check_float(p.inertia, disk + "moment of inertia", true);
+    // Box2D moves a body by at most b2_maxTranslation per step and turns it by at most
+    // b2_maxRotation, and silently caps it there: a disk that starts faster is refused (one that
+    // gets faster is counted, "capped" in counters()).
+    const double dt = settings_.time_step;
+    if (s.velocity.norm() * dt > b2_maxTranslation || std::abs(s.omega) * dt > b2_maxRotation) {
+      std::ostringstream os;
+      os << disk << "starts at " << s.velocity.norm() << " m/s and " << s.omega
+         << " rad/s: Box2D moves a body by at most b2_maxTranslation = " << b2_maxTranslation
+         << " m and turns it by at most b2_maxRotation = " << b2_maxRotation
+         << " rad per step of box2d.time_step = " << dt
+         << " s, and caps it there (a shorter step raises the limits)";
+      throw std::invalid_argument(os.str());
+    }
     b2BodyDef bd;
     bd.type = b2_dynamicBody;
     bd.position = to_b2(s.position);
@@ -95,12 +129,23 @@ Box2DEngine::~Box2DEngine() = default;
 std::vector<int> Box2DEngine::advance(double t_end) {
   // The state lives on the step grid n * time_step; time() reports t_end once the grid point
   // nearest to it is reached, so that the caller's schedule (kicks every 0.1 s) is kept exactly.
+  if (!(t_end / settings_.time_step < 9e18)) {
+    std::ostringstream os;
+    os << "Box2DEngine::advance: t = " << t_end
+       << " s is beyond the step counter's reach at box2d.time_step = " << settings_.time_step
+       << " s";
+    throw std::invalid_argument(os.str());
+  }
   const long long target = std::llround(t_end / settings_.time_step);
   std::vector<int> exits;
   const float dt = static_cast<float>(settings_.time_step);
   while (steps_ < target) {
     world_->Step(dt, settings_.velocity_iterations, settings_.position_iterations);
     ++steps_;
+    for (const b2Body* b : disks_)  // moved at Box2D's caps (see the constructor)
+      if (b->GetLinearVelocity().Length() * dt >= 0.9999f * b2_maxTranslation ||
+          std::abs(b->GetAngularVelocity()) * dt >= 0.9999f * b2_maxRotation)
+        ++capped_;
     time_ = static_cast<double>(steps_) * settings_.time_step;
     if (exit_line_) {
       for (std::size_t i = 0; i < disks_.size(); ++i) {
@@ -171,12 +216,14 @@ nlohmann::json Box2DEngine::settings() const {
         {"b2_linearSleepTolerance", b2_linearSleepTolerance},
         {"b2_angularSleepTolerance", b2_angularSleepTolerance},
         {"b2_maxLinearCorrection", b2_maxLinearCorrection},
-        {"b2_baumgarte", b2_baumgarte}}},
+        {"b2_baumgarte", b2_baumgarte},
+        {"b2_maxTranslation", b2_maxTranslation},
+        {"b2_maxRotation", b2_maxRotation}}},
       {"mixing", "friction sqrt(f1 f2), restitution max(e1, e2)"}};
 }
 
 nlohmann::json Box2DEngine::counters() const {
-  return {{"steps", steps_}};
+  return {{"steps", steps_}, {"capped", capped_}};
 }
 
 }  // namespace clogsim

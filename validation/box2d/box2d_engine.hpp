@@ -58,6 +58,7 @@ class Box2DEngine final : public Engine {
   std::vector<b2Body*> disks_;
   std::vector<bool> below_;  // reported as an exit, not yet placed again
   long long steps_ = 0;
+  long long capped_ = 0;  // (disk, step) pairs moved at Box2D's b2_maxTranslation or b2_maxRotation
   double time_ = 0.0;
 };
 
