@@ -118,7 +118,9 @@ int check_scene(const Setup& setup, const std::string& file) {
   // Through the binary: the apex after impact 2, and the final state.
   const double t_apex2 = t1 + 2 * e * v0 / g + e * e * v0 / g;
   const auto apex_e = simulate(setup, file, "edmd", t_apex2);
-  const auto apex_b = simulate(setup, file, "box2d", t_apex2);
+  // Box2D's state lives on its step grid: its apex row is at the grid point nearest t_apex2.
+  const double step = box2d->settings()["time_step"].get<double>();
+  const auto apex_b = simulate(setup, file, "box2d", std::round(t_apex2 / step) * step);
   const double skin_b = box2d->wall_skin();
   table.row("simulate to apex 2: y - R [m]", std::pow(e, 4) * h,
             disk_state(apex_e, 0).position.y() - radius, relative(1e-10),
