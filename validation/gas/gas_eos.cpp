@@ -24,8 +24,8 @@
 //     Z_V is the virial series with the exact coefficients up to B10 (Clisby & McCoy 2006) plus
 //     an estimated tail (hard_disk_gas.cpp), an independent estimate of the fluid's Z, and a
 //     quarter of the estimated tail is allowed for that estimate's own error (fits to modern
-//     simulation data lie 5-7 % of the tail below Z_V at 0.5 and 0.6). acc is 3e-4 of Z at 0.3,
-//     0.5 % at 0.5 and 1.8 % at 0.6.
+//     simulation data lie 5-7 % of the tail below Z_V at 0.5 and 0.6; no source cited). acc is 3e-4
+//     of Z at 0.3, 0.6 % at 0.5 and 1.8 % at 0.6.
 //     At phi = 0.7 nothing is asserted: hard disks have a first-order liquid-hexatic transition
 //     with coexistence from phi = 0.700 to 0.716 and a hexatic phase up to 0.720 (Bernard & Krauth,
 //     PRL 107, 155704 (2011)), so 0.70 is the very end of the fluid branch, where both fluid

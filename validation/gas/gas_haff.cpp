@@ -18,8 +18,9 @@
 // chi). Known corrections, not included: the homogeneous cooling state is not Maxwellian; its
 // Sonine coefficient a2 = 16 (1-e)(1-2e^2) / (57 - 25 e + 30 (1-e) e^2) in 2D (van Noije & Ernst,
 // Granular Matter 1, 57 (1998)) is -0.027 at e = 0.9 and -0.019 at e = 0.95 and changes the
-// cooling rate by (1 + 3 a2 / 16), -0.5 % and -0.35 %: T runs above Haff by 2 x that x ln(1+t/t0),
-// ~2 % at 1 + t/t0 = 10 for e = 0.9.
+// cooling rate by (1 + 3 a2 / 16), -0.5 % and -0.35 %. A rate slower by a constant delta gives
+// T / T_Haff = [s / (1 + (1 - delta)(s - 1))]^2 with s = 1 + t/t0, which levels off at
+// (1 - delta)^-2 ~ 1 + 2 delta: 1.005 at s = 2 and 1.009 at s = 10 for e = 0.9.
 //
 // The homogeneous state is unstable in a box larger than a critical size of order the mean free
 // path / sqrt(1 - e^2) (Goldhirsch & Zanetti, PRL 70, 1619 (1993); McNamara & Young, PRE 53, 5089
