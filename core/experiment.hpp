@@ -1,4 +1,4 @@
-// The paper's protocol, written once for every engine (DESIGN.md §1):
+// The paper's protocol, written once for every engine (README, "The experiment (core/)"):
 //
 //   deposit (aperture closed) -> settle for settle_time -> open the aperture at t = 0 ->
 //   discharge for `duration`, with kicks every kick_period, re-injection of every disk whose

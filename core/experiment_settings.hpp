@@ -1,4 +1,4 @@
-// The settings of the paper's experiment (DESIGN.md §1), engine-neutral: the silo, the two
+// The settings of the paper's experiment (README, "The experiment (core/)"), engine-neutral: the silo, the two
 // species, the contact material, the kicks, the clog rule, the deposit and the re-injection.
 // Every field has its unit and default here; describe() registers them as "experiment.*",
 // "material.*", "silo.*"; validate() checks what single ranges cannot (an aperture wider than

@@ -28,7 +28,8 @@
 // the cap is active and J_t = -mu J_n sign(g_t) exactly.
 // Energy: with the mobility above, dE = (mu_m/2) [(e^2 - 1) g_n^2 + (beta^2 - 1) g_t^2 / k], and
 // beta is in [-1, beta0], so no collision with e <= 1 and -1 <= beta0 <= 1 ever gains energy.
-// The same paragraph in DESIGN.md section 3 has the same signs; they are derived above, not copied.
+// The design notes clogsim started from (DESIGN.md, kept outside this repository) give the same
+// signs; they are derived above, not copied.
 #pragma once
 
 #include "geometry/vec.hpp"

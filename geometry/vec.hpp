@@ -13,7 +13,8 @@ inline double cross(const Vec2& a, const Vec2& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
-/// a rotated by +90 degrees: (-a_y, a_x). For a unit normal n this is the tangent t of DESIGN.md.
+/// a rotated by +90 degrees: (-a_y, a_x). For a unit normal n this is the tangent t of the
+/// collision rule (events/collision_rule.hpp).
 inline Vec2 perp(const Vec2& a) {
   return Vec2(-a.y(), a.x());
 }

@@ -114,6 +114,15 @@ int run_command(const std::vector<std::string>& args) {
 
   if (config.run.out.empty()) config.run.out = default_out(config.run.seed);
   const fs::path out = resume.empty() ? fs::path(config.run.out) : resume;
+  // A new run into the folder of another would replace its files (hours of an edmd run) and
+  // leave those it does not write (a trajectory.xyz from a run with frames) beside its own.
+  if (resume.empty())
+    for (const char* f : {"config.ini", "summary.json", "egress.csv"})
+      if (fs::exists(out / f))
+        throw SettingsError("--out " + out.string() + " already holds a run (" + f +
+                            "): give another folder, remove this one, or continue it with "
+                            "--resume " +
+                            out.string());
   RealizationOptions options;
   options.progress_bar = !vm.count("quiet") && isatty(STDERR_FILENO);
   options.stop = stop_on_signals();

@@ -132,6 +132,32 @@ TEST(BadInput, ReinjectionGapWiderThanTheSilo) {
       "leaves no room");
 }
 
+// Running again into the folder of a finished run replaced its files without a word.
+TEST(BadInput, AFolderThatHoldsARunIsNotOverwritten) {
+  const fs::path out = fs::temp_directory_path() / "clogsim_cli_holds_a_run";
+  fs::remove_all(out);
+  const std::vector<std::string> args{"--engine",   "box2d",
+                                      "--set",      "experiment.n_disks=10",
+                                      "--set",      "experiment.settle_time=0.1",
+                                      "--chi",      "0",
+                                      "--duration", "0.2",
+                                      "--out",      out.string(),
+                                      "--quiet"};
+  ASSERT_EQ(run_command(args), 0);
+  const std::string summary = test_support::slurp(out / "summary.json");
+  try {
+    run_command(args);
+    ADD_FAILURE() << "ran again into " << out;
+  } catch (const SettingsError& e) {
+    EXPECT_NE(std::string(e.what()).find("already holds a run (config.ini): give another folder, "
+                                         "remove this one, or continue it with --resume"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(test_support::slurp(out / "summary.json"), summary);
+  fs::remove_all(out);
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");

@@ -191,7 +191,7 @@ def snapshot(args) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="clogsim snapshot", description=__doc__.split("\n\n")[1],
+    p = argparse.ArgumentParser(prog="clogsim snapshot", description=__doc__.split("\n\n", 1)[1].strip(),
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("run", metavar="RUN_DIR", help="a run folder (clogsim run --out)")
     g = p.add_mutually_exclusive_group(required=True)
