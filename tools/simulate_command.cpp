@@ -107,6 +107,11 @@ int simulate_command(const std::vector<std::string>& args) {
       throw SettingsError(os.str());
     }
   }
+  if (name == "box2d" && scene.material.tangential_restitution != 0.0)
+    std::fprintf(stderr,
+                 "clogsim simulate: warning: material.tangential_restitution = %g has no effect "
+                 "on the box2d engine (Walton's beta_0 is the event-driven engine's)\n",
+                 scene.material.tangential_restitution);
   std::unique_ptr<Engine> engine;
   try {
     engine = make_engine(name, config, scene);

@@ -619,6 +619,22 @@ TEST(SceneCli, WhatBox2DWouldRunAsSomethingElseIsRefused) {
   refused(floor_scene(), {"--until", "1e300"}, "--until = 1e300 s is beyond 9e15 steps");
 }
 
+// Walton's beta_0 is the event-driven engine's: on Box2D it does nothing, and the command says so.
+TEST(SceneCli, Box2DWarnsThatItHasNoTangentialRestitution) {
+  json j = floor_scene();
+  j["material"]["tangential_restitution"] = 0.4;
+  const std::string in = scene_file("clogsim_scene_b2_beta.json", j).string();
+  for (const std::string engine : {"box2d", "edmd"}) {
+    testing::internal::CaptureStderr();
+    run_cli({in, "--until", "0.01", "--engine", engine}, "beta_" + engine);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(err.find("tangential_restitution = 0.4 has no effect on the box2d engine") !=
+                  std::string::npos,
+              engine == "box2d")
+        << engine << ": " << err;
+  }
+}
+
 // A disk that Box2D's per-step cap slows down is counted, and the command warns.
 TEST(SceneCli, Box2DsSpeedCapIsCountedAndReported) {
   json j = floor_scene();
