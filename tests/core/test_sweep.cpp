@@ -47,6 +47,15 @@ fs::path scratch(const std::string& name) {
 
 using test_support::write;
 
+/// A sweep of 0.3 s realizations of 20 disks of the pure system (r = 0.4), base seed 7.
+std::string pure_sweep(const std::string& engines, int realizations) {
+  return "[run]\nduration = 0.3\n[experiment]\nn_disks = 20\nsettle_time = 0.3\n[sweep]\nengines "
+         "= " +
+         engines +
+         "\nsize_ratios = 0.4\nmixing_ratios = 0\nrealizations = " + std::to_string(realizations) +
+         "\nbase_seed = 7\n";
+}
+
 using test_support::slurp;
 
 /// results.csv without its last column (wall_seconds).
@@ -242,11 +251,7 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
 // Box2D's realizations: realization i of both engines is one paired realization.
 TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
   const fs::path dir = scratch("edmd");
-  const fs::path ini =
-      write(dir / "tiny.ini",
-            "[run]\nduration = 0.3\n[experiment]\nn_disks = 20\nsettle_time = 0.3\n"
-            "[sweep]\nengines = box2d, edmd\nsize_ratios = 0.4\nmixing_ratios = 0\n"
-            "realizations = 2\nbase_seed = 7\n");
+  const fs::path ini = write(dir / "tiny.ini", pure_sweep("box2d, edmd", 2));
   const fs::path log = dir / "log.txt";
   ASSERT_EQ(run({"sweep", ini, "--out", dir / "out", "--jobs", "2"}, log), 0) << slurp(log);
   // One row per (engine, realization), realization i of both engines with the same seed; the
@@ -342,11 +347,7 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
 // folder run with other settings is kept, complete or not: neither is cleared nor redone.
 TEST(Sweep, ARunningOrForeignRealizationIsLeftAlone) {
   const fs::path dir = scratch("left_alone");
-  const fs::path ini =
-      write(dir / "tiny.ini",
-            "[run]\nduration = 0.3\n[experiment]\nn_disks = 20\nsettle_time = 0.3\n"
-            "[sweep]\nengines = box2d\nsize_ratios = 0.4\nmixing_ratios = 0\nrealizations = 1\n"
-            "base_seed = 7\n");
+  const fs::path ini = write(dir / "tiny.ini", pure_sweep("box2d", 1));
   const auto plan = SweepPlan::load(ini);
   const SweepItem& item = plan->items().at(0);
   const fs::path out = dir / "out", run = out / "runs" / item.name;
