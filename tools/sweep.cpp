@@ -7,7 +7,10 @@
 //
 // Resuming is a rescan: a realization is done when its summary.json says "complete": true (and
 // not "interrupted") and its config.ini equals the one the sweep would write (run.out aside, so
-// that DIR may be moved or mounted elsewhere). Anything else is removed and run again.
+// that DIR may be moved or mounted elsewhere). An unfinished one of the sweep's settings is
+// removed and run again (an edmd one continues from its checkpoint); a folder of other settings
+// is kept and reported as an error; one that another process holds (runs/<name>.lock) is left to
+// it.
 #include "tools/sweep.hpp"
 
 #include <fcntl.h>
