@@ -300,7 +300,10 @@ void claim_sweep_dir(const SweepPlan& plan, const fs::path& dir) {
   const fs::path ini = dir / "sweep.ini";
   if (!fs::exists(ini)) {
     // link() fails if another shard created sweep.ini first: then that one is checked below.
-    const fs::path tmp = dir / (".sweep.ini." + std::to_string(getpid()) + ".tmp");
+    char host[256] = "host";
+    gethostname(host, sizeof host - 1);
+    const fs::path tmp =
+        dir / (".sweep.ini." + std::string(host) + "." + std::to_string(getpid()) + ".tmp");
     std::ofstream(tmp, std::ios::binary | std::ios::trunc) << plan.resolved_ini();
     if (link(tmp.c_str(), ini.c_str()) != 0 && errno != EEXIST)
       throw std::runtime_error("cannot create " + ini.string() + ": " + std::strerror(errno));
@@ -381,6 +384,13 @@ class RunLock {
     if (fd_ < 0)
       throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
     held_ = flock(fd_, LOCK_EX | LOCK_NB) == 0;
+    if (!held_ && errno != EWOULDBLOCK) {  // not "held by another": no locks here at all
+      const std::string why = std::strerror(errno);
+      close(fd_);
+      throw std::runtime_error("cannot lock " + path.string() + ": " + why +
+                               " (the sweep folder must be on a file system with flock, e.g. "
+                               "Lustre mounted with -o flock)");
+    }
   }
   ~RunLock() { close(fd_); }
   RunLock(const RunLock&) = delete;

@@ -67,9 +67,14 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
   std::atomic<bool>& stop = sweep_stop_flag();
 
   if (rank != 0) {
-    long long msg[2] = {-1, 0};
+    // {item or -1, its status, 1 if this rank has stopped}: a worker stopped by a signal of its
+    // own (a node going down) takes no more work, instead of turning every item it would be given
+    // into an interrupted one.
+    long long msg[3] = {-1, 0, 0};
     for (;;) {
-      MPI_Send(msg, 2, MPI_LONG_LONG, 0, kTagResult, MPI_COMM_WORLD);
+      msg[2] = stop ? 1 : 0;
+      MPI_Send(msg, 3, MPI_LONG_LONG, 0, kTagResult, MPI_COMM_WORLD);
+      if (msg[2] != 0) break;
       long long work = -1;
       MPI_Recv(&work, 1, MPI_LONG_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       if (work < 0) break;
@@ -115,11 +120,15 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
       MPI_Status st;
       MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
       if (flag) {
-        long long msg[2];
-        MPI_Recv(msg, 2, MPI_LONG_LONG, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD,
+        long long msg[3];
+        MPI_Recv(msg, 3, MPI_LONG_LONG, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD,
                  MPI_STATUS_IGNORE);
         if (msg[0] >= 0) {
           record(std::size_t(msg[0]), int(msg[1]));
+        }
+        if (msg[2] != 0) {  // that worker stopped by itself and waits for no reply
+          ++stopped;
+          continue;
         }
         long long work = -1;
         if (!stop && next < todo.size()) {
