@@ -93,6 +93,39 @@ extern "C" void on_stop_signal(int) {
   g_stop = true;
 }
 
+/// One process per realization: two sweeps into one DIR (the same command started twice, a
+/// re-queued Slurm task beside the one still running, shards of different N) would otherwise
+/// resume from each other's checkpoints, or clear each other's folders, and interleave their
+/// files. An flock on runs/<name>.lock, released when the process ends however it ends (on a
+/// shared file system, as far as it supports locks: NFS does, through fcntl locks); and, for the
+/// moment of a scan and write of results.csv, one on runs/results.csv.lock.
+class RunLock {
+ public:
+  /// `wait`: block until the lock is free (for the short write of results.csv), instead of
+  /// returning at once with held() false.
+  explicit RunLock(const fs::path& path, bool wait = false)
+      : fd_(open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+    held_ = flock(fd_, wait ? LOCK_EX : LOCK_EX | LOCK_NB) == 0;
+    if (!held_ && errno != EWOULDBLOCK) {  // not "held by another": no locks here at all
+      const std::string why = std::strerror(errno);
+      close(fd_);
+      throw std::runtime_error("cannot lock " + path.string() + ": " + why +
+                               " (the sweep folder must be on a file system with flock, e.g. "
+                               "Lustre mounted with -o flock)");
+    }
+  }
+  ~RunLock() { close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_;
+  bool held_ = false;
+};
+
 }  // namespace
 
 std::string read_text_file(const fs::path& p) {
@@ -324,6 +357,10 @@ void claim_sweep_dir(const SweepPlan& plan, const fs::path& dir) {
 }
 
 std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& dir, bool strict) {
+  // Scan and write as one: two sweeps into one DIR could otherwise rename an older scan over a
+  // newer one and leave out a realization that had just finished.
+  fs::create_directories(dir / "runs");
+  const RunLock lock(dir / "runs" / "results.csv.lock", true);
   if (strict && fs::is_directory(dir / "runs")) {
     std::set<std::string> names;
     for (const auto& item : plan.items()) names.insert(item.name);
@@ -370,39 +407,6 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
   replace_file(dir / "results.csv", csv);
   return missing;
 }
-
-namespace {
-
-/// One process per realization: two sweeps into one DIR (the same command started twice, a
-/// re-queued Slurm task beside the one still running, shards of different N) would otherwise
-/// resume from each other's checkpoints, or clear each other's folders, and interleave their
-/// files. An flock on runs/<name>.lock, released when the process ends however it ends (on a
-/// shared file system, as far as it supports locks: NFS does, through fcntl locks).
-class RunLock {
- public:
-  explicit RunLock(const fs::path& path) : fd_(open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
-    if (fd_ < 0)
-      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-    held_ = flock(fd_, LOCK_EX | LOCK_NB) == 0;
-    if (!held_ && errno != EWOULDBLOCK) {  // not "held by another": no locks here at all
-      const std::string why = std::strerror(errno);
-      close(fd_);
-      throw std::runtime_error("cannot lock " + path.string() + ": " + why +
-                               " (the sweep folder must be on a file system with flock, e.g. "
-                               "Lustre mounted with -o flock)");
-    }
-  }
-  ~RunLock() { close(fd_); }
-  RunLock(const RunLock&) = delete;
-  RunLock& operator=(const RunLock&) = delete;
-  bool held() const { return held_; }
-
- private:
-  int fd_;
-  bool held_ = false;
-};
-
-}  // namespace
 
 int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path& dir,
                    const std::atomic<bool>* stop) {
