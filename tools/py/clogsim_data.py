@@ -207,7 +207,7 @@ def lacking_note(runs) -> list:
     """Report lines (Markdown) naming the runs of results.csv whose folder or data files are
     missing, whose gaps or arches are then left out (the flow rates come from results.csv); [] if
     none is."""
-    short = [(x, x.lacking()) for x in runs if x.lacking()]
+    short = [(x, what) for x in runs if (what := x.lacking())]
     if not short:
         return []
     listed = "; ".join(f"{x.engine} r={x.r:g} chi={x.chi:g} #{x.realization}: "
