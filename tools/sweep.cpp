@@ -413,12 +413,13 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
   const fs::path run = dir / "runs" / item.name;
   try {
     fs::create_directories(dir / "runs");
-    const RunLock lock(dir / "runs" / (item.name + ".lock"));
+    const fs::path lock_file = dir / "runs" / (item.name + ".lock");
+    const RunLock lock(lock_file);
     if (!lock.held()) {
       std::fprintf(stderr,
                    "clogsim sweep: %s: another process is running it (it holds %s): left to "
                    "that one; run this sweep again once it has ended\n",
-                   item.name.c_str(), (dir / "runs" / (item.name + ".lock")).c_str());
+                   item.name.c_str(), lock_file.c_str());
       return 1;
     }
     // Read again under the lock: another process may have finished it since the sweep listed it.

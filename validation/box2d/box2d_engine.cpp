@@ -139,11 +139,14 @@ std::vector<int> Box2DEngine::advance(double t_end) {
   const long long target = std::llround(t_end / settings_.time_step);
   std::vector<int> exits;
   const float dt = static_cast<float>(settings_.time_step);
+  // Box2D's own test, squared (b2_maxTranslationSquared), less a margin for its rounding.
+  constexpr float kCappedTranslationSquared =
+      0.9999f * b2_maxTranslation * 0.9999f * b2_maxTranslation;
   while (steps_ < target) {
     world_->Step(dt, settings_.velocity_iterations, settings_.position_iterations);
     ++steps_;
     for (const b2Body* b : disks_)  // moved at Box2D's caps (see the constructor)
-      if (b->GetLinearVelocity().Length() * dt >= 0.9999f * b2_maxTranslation ||
+      if (b->GetLinearVelocity().LengthSquared() * dt * dt >= kCappedTranslationSquared ||
           std::abs(b->GetAngularVelocity()) * dt >= 0.9999f * b2_maxRotation)
         ++capped_;
     time_ = static_cast<double>(steps_) * settings_.time_step;
