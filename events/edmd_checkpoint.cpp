@@ -115,7 +115,13 @@ nlohmann::json EdmdEngine::save_state() const {
            {stale_, rejected_, predictions_, sleeps_, wakes_, lifts_, elastic_tc_, kicks_, nudges_,
             jams_, forced_sleeps_}},
           {"energy_audit", {energy_gains_, largest_energy_gain_}},
-          {"forced_unsupported", forced_unsupported_}};
+          {"forced_unsupported", forced_unsupported_},
+          {"forced_unsupported_frozen",
+           {{"since", forced_since_},
+            {"seconds", forced_unsupported_seconds_},
+            {"longest", forced_unsupported_longest_},
+            {"until_kick", forced_until_kick_},
+            {"at_kick", forced_unsupported_at_kick_}}}};
 }
 
 void EdmdEngine::restore_state(const nlohmann::json& s) {
@@ -166,6 +172,22 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     for (int id = 0; id < queue.size(); ++id) queue.set(id, event_of(s.at("events")[id]));
     std::array<Event, kRecentEvents> recent{};
     for (int k = 0; k < kRecentEvents; ++k) recent[k] = event_of(s.at("recent").at(k));
+    // How long unsupported forced sleepers stay frozen: checkpoints from before it (16d5b6e and
+    // earlier) have none, and it counts from the resumption on.
+    std::vector<double> since(disks_.size(), -1.0);
+    double frozen_seconds = 0.0, frozen_longest = 0.0;
+    long long until_kick = 0, at_kick = 0;
+    if (s.contains("forced_unsupported_frozen")) {
+      const nlohmann::json& f = s.at("forced_unsupported_frozen");
+      since = f.at("since").get<std::vector<double>>();
+      if (since.size() != disks_.size())
+        refuse("forced_unsupported_frozen.since has " + std::to_string(since.size()) +
+               " entries for " + std::to_string(disks_.size()) + " disks");
+      frozen_seconds = f.at("seconds").get<double>();
+      frozen_longest = f.at("longest").get<double>();
+      until_kick = f.at("until_kick").get<long long>();
+      at_kick = f.at("at_kick").get<long long>();
+    }
 
     // Everything read: now replace the state.
     disks_ = std::move(restored);
@@ -202,6 +224,11 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     }
     // Likewise for checkpoints from before this counter (0e266f1 and earlier).
     forced_unsupported_ = s.value("forced_unsupported", 0LL);
+    forced_since_ = std::move(since);
+    forced_unsupported_seconds_ = frozen_seconds;
+    forced_unsupported_longest_ = frozen_longest;
+    forced_until_kick_ = until_kick;
+    forced_unsupported_at_kick_ = at_kick;
   } catch (const nlohmann::json::exception& e) {
     refuse(std::string("the state is incomplete or malformed: ") + e.what());
   }

@@ -182,6 +182,9 @@ class EdmdEngine final : public Engine {
   std::vector<int> heads_;  // first disk of each cell's list (-1: empty); apart from cells_, dense
 
   std::vector<std::uint64_t> mark_;  // scratch marks for sleep groups (== stamp_: marked)
+  // when each disk was forced asleep where the support test would not hold it (-1: it was not,
+  // or it has woken since): for the counters of how long such disks stay frozen
+  std::vector<double> forced_since_;
   std::uint64_t stamp_ = 0;
   int lift_disk_ = -1;  // the disk lifted by the collision being executed, and by how much
   Vec2 lift_delta_ = Vec2::Zero();
@@ -208,6 +211,11 @@ class EdmdEngine final : public Engine {
   long long stale_ = 0, rejected_ = 0, predictions_ = 0, sleeps_ = 0, wakes_ = 0, lifts_ = 0,
             elastic_tc_ = 0, kicks_ = 0, nudges_ = 0, jams_ = 0, forced_sleeps_ = 0,
             forced_unsupported_ = 0;  // forced sleeps of disks the support test would not hold
+  // of those forced sleepers: disk-seconds asleep until woken, and the longest such sleep; how many
+  // slept until a kick woke them, and how many of these the support test would still not hold at
+  // the kick
+  double forced_unsupported_seconds_ = 0.0, forced_unsupported_longest_ = 0.0;
+  long long forced_until_kick_ = 0, forced_unsupported_at_kick_ = 0;
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
   double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };

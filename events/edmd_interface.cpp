@@ -1,6 +1,7 @@
 // What the experiment layer calls on the event-driven engine between two advances: kicks
 // (apply_impulses), re-injection (place_disk), opening the lid (remove_wall), and reading states,
 // energy, settings and counters. Checkpoints are in edmd_checkpoint.cpp.
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +26,12 @@ void EdmdEngine::apply_impulses(const std::vector<Vec2>& impulses) {
     update(i);
     if (impulses[k].squaredNorm() > 0.0) kicked.push_back(i);
   }
+  ++stamp_;  // supported(): walls, corners and sleepers only
+  for (std::size_t k = 0; k < disks_.size(); ++k)
+    if (disks_[k].asleep && forced_since_[k] >= 0.0) {
+      ++forced_until_kick_;
+      if (!supported(static_cast<int>(k))) ++forced_unsupported_at_kick_;
+    }
   wake_cascade(kicked);
   for (int i : kicked) {
     disks_[i].vel += impulses[i] * disks_[i].inv_mass;
@@ -115,9 +122,16 @@ nlohmann::json EdmdEngine::counters() const {
   }
   long long asleep = 0;
   double kinetic_integral = kinetic_integral_;  // plus the flights not yet streamed to time()
-  for (const Disk& d : disks_) {
+  double forced_seconds = forced_unsupported_seconds_;  // plus those still asleep
+  double forced_longest = forced_unsupported_longest_;
+  for (std::size_t k = 0; k < disks_.size(); ++k) {
+    const Disk& d = disks_[k];
     asleep += d.asleep ? 1 : 0;
     if (!d.asleep) kinetic_integral += flight_kinetic_integral(d, time_ - d.t);
+    if (forced_since_[k] >= 0.0) {
+      forced_seconds += time_ - forced_since_[k];
+      forced_longest = std::max(forced_longest, time_ - forced_since_[k]);
+    }
   }
   return {{"events", events},
           {"events_total", total},
@@ -133,6 +147,10 @@ nlohmann::json EdmdEngine::counters() const {
           {"jams", jams_},
           {"forced_sleeps", forced_sleeps_},
           {"forced_sleeps_unsupported", forced_unsupported_},
+          {"forced_sleeps_unsupported_seconds", forced_seconds},
+          {"forced_sleeps_unsupported_longest", forced_longest},
+          {"forced_sleeps_unsupported_until_kick", forced_until_kick_},
+          {"forced_sleeps_unsupported_at_kick", forced_unsupported_at_kick_},
           {"energy_gains", energy_gains_},
           {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},

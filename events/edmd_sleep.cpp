@@ -1,6 +1,7 @@
 // Sleeping disks, the event-driven engine's remedy for resting contacts under gravity (see the
 // SLEEPING and CRASH BARRIER paragraphs at the top of edmd_engine.cpp): group sleeping with the
 // static support test, the forced sleep of a jammed disk, and the wake cascade.
+#include <algorithm>
 #include <boost/container/small_vector.hpp>
 #include <cmath>
 #include <vector>
@@ -30,7 +31,10 @@ void EdmdEngine::force_sleep(int i) {
   if (d.asleep || settings_.sleep_speed <= 0.0) return;
   ++forced_sleeps_;
   ++stamp_;  // no sleep group: the support of walls, corners and sleepers only
-  if (!supported(i)) ++forced_unsupported_;
+  if (!supported(i)) {
+    ++forced_unsupported_;
+    forced_since_[i] = time_;
+  }
   fall_asleep(i);
   for_neighbour_disks(d.cell, [&](int j) {
     if (j != i && !disks_[j].asleep) predict(j);
@@ -181,6 +185,11 @@ void EdmdEngine::wake(int i, std::vector<int>& woken) {
   d.omega = 0.0;
   ++d.count;
   ++wakes_;
+  if (forced_since_[i] >= 0.0) {
+    forced_unsupported_seconds_ += time_ - forced_since_[i];
+    forced_unsupported_longest_ = std::max(forced_unsupported_longest_, time_ - forced_since_[i]);
+    forced_since_[i] = -1.0;
+  }
   woken.push_back(i);
 }
 

@@ -93,6 +93,9 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   nlohmann::json cut = state;
   cut.erase("events");
   EXPECT_NE(refusal(s, set, cut).find("incomplete or malformed"), std::string::npos);
+  nlohmann::json frozen = state;
+  frozen["forced_unsupported_frozen"]["since"].erase(0);
+  EXPECT_NE(refusal(s, set, frozen).find("since has 29 entries for 30 disks"), std::string::npos);
   nlohmann::json wrong = state;
   wrong["version"] = 99;
   EXPECT_NE(refusal(s, set, wrong).find("version 99"), std::string::npos);
@@ -105,8 +108,9 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   EXPECT_EQ(fresh.save_state(), before);
 }
 
-// A checkpoint written before the energy audit existed (no "energy_audit") is continued, with the
-// audit counting from the resumption; the events are the same.
+// A checkpoint written before the energy audit existed (no "energy_audit"), or before the time of
+// unsupported forced sleepers was counted (no "forced_unsupported_frozen"), is continued, with
+// those counting from the resumption; the events are the same.
 TEST(EdmdCheckpoint, StateFromBeforeTheEnergyAuditIsContinued) {
   const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
   EdmdSettings set;
@@ -115,12 +119,23 @@ TEST(EdmdCheckpoint, StateFromBeforeTheEnergyAuditIsContinued) {
   nlohmann::json old = eng.save_state();
   ASSERT_TRUE(old.contains("energy_audit"));
   old.erase("energy_audit");
+  ASSERT_TRUE(old.contains("forced_unsupported_frozen"));
+  old.erase("forced_unsupported_frozen");
   EdmdEngine resumed(s, set);
   resumed.restore_state(old);
   EXPECT_EQ(resumed.counters()["energy_gains"].get<long long>(), 0);
   eng.advance(0.6);
   resumed.advance(0.6);
-  EXPECT_EQ(resumed.save_state(), eng.save_state());
+  // The frozen time counts from the resumption (here, forced sleeps happen after it); the rest,
+  // events included, is the same.
+  nlohmann::json a = resumed.save_state(), b = eng.save_state();
+  const auto frozen = [](const nlohmann::json& st) {
+    return st.at("forced_unsupported_frozen").at("seconds").get<double>();
+  };
+  EXPECT_LE(frozen(a), frozen(b));
+  a.erase("forced_unsupported_frozen");
+  b.erase("forced_unsupported_frozen");
+  EXPECT_TRUE(a == b) << "the resumed run's state differs beyond the counters it starts afresh";
 }
 
 }  // namespace

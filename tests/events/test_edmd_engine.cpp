@@ -381,7 +381,9 @@ TEST(EdmdEngine, InstantTimeSetsTheCrashBarrierWindow) {
 // With instant_time = 1e-3 s the lift's hops jam, and a disk still jammed after twice
 // instant_collisions of them is forced asleep without the support test. On a floor the support
 // test puts it to sleep first; on a slope it could only slide down, the forced sleep freezes it
-// there, and the counter "forced_sleeps_unsupported" says so.
+// there, and the counter "forced_sleeps_unsupported" says so. How long it stays frozen is counted
+// too: the disk-seconds grow with the time asleep, and end at the kick that wakes it, where the
+// support test still would not hold it.
 TEST(EdmdEngine, AForcedSleepTheSupportTestWouldNotHoldIsCounted) {
   for (const double theta : {0.0, 0.3}) {
     Scene s;
@@ -398,6 +400,24 @@ TEST(EdmdEngine, AForcedSleepTheSupportTestWouldNotHoldIsCounted) {
     EXPECT_EQ(c["forced_sleeps_unsupported"].get<long long>(), theta > 0.0 ? 1 : 0)
         << "theta " << theta;
     EXPECT_EQ(c["asleep_now"].get<long long>(), 1) << "theta " << theta;
+    const double frozen = c["forced_sleeps_unsupported_seconds"].get<double>();
+    if (theta == 0.0) {
+      EXPECT_EQ(frozen, 0.0);
+      continue;
+    }
+    EXPECT_GT(frozen, 0.0);
+    EXPECT_LT(frozen, 0.5);
+    eng.advance(0.7);
+    EXPECT_NEAR(eng.counters()["forced_sleeps_unsupported_seconds"].get<double>(), frozen + 0.2,
+                1e-12);
+    eng.apply_impulses({Vec2(0.0, 1e-6)});
+    const auto k = eng.counters();
+    EXPECT_EQ(k["asleep_now"].get<long long>(), 0);
+    EXPECT_EQ(k["forced_sleeps_unsupported_until_kick"].get<long long>(), 1);
+    EXPECT_EQ(k["forced_sleeps_unsupported_at_kick"].get<long long>(), 1);
+    EXPECT_NEAR(k["forced_sleeps_unsupported_seconds"].get<double>(), frozen + 0.2, 1e-12);
+    EXPECT_EQ(k["forced_sleeps_unsupported_longest"].get<double>(),
+              k["forced_sleeps_unsupported_seconds"].get<double>());  // one sleep
   }
 }
 
