@@ -116,9 +116,9 @@ void ExperimentSettings::validate() const {
        << " m: a disk of that size does not fit in a silo of width " << silo.width << " m";
     throw SettingsError(os.str());
   }
-  // A re-injected disk is placed at least reinjection_gap from the side walls (column) and below
-  // the top of the silo (top): with a gap wider than the room left beside a disk, the abscissae
-  // were drawn beyond the side walls and the disks went back in outside the silo.
+  // A re-injected disk is placed at least reinjection_gap from the side walls and below the top of
+  // the silo (in both modes, column and top): with a gap wider than the room left beside a disk,
+  // the abscissae were drawn beyond the side walls and the disks went back in outside the silo.
   const double room = std::min(0.5 * silo.width, silo.total_height - silo.hopper_height) - rmax;
   if (reinjection_gap >= room) {
     os << "experiment.reinjection_gap = " << reinjection_gap << " m leaves no room for a "

@@ -116,13 +116,16 @@ int run_command(const std::vector<std::string>& args) {
   const fs::path out = resume.empty() ? fs::path(config.run.out) : resume;
   // A new run into the folder of another would replace its files (hours of an edmd run) and
   // leave those it does not write (a trajectory.xyz from a run with frames) beside its own.
+  // Continuing it is offered only where there is something to continue from (an edmd checkpoint).
   if (resume.empty())
     for (const char* f : {"config.ini", "summary.json", "egress.csv"})
       if (fs::exists(out / f))
-        throw SettingsError("--out " + out.string() + " already holds a run (" + f +
-                            "): give another folder, remove this one, or continue it with "
-                            "--resume " +
-                            out.string());
+        throw SettingsError(
+            "the output folder " + out.string() + " (run.out) already holds a run (" + f +
+            "): give another folder or remove this one" +
+            (fs::exists(out / kCheckpointFile)
+                 ? ", or continue it from its checkpoint with --resume " + out.string()
+                 : std::string()));
   RealizationOptions options;
   options.progress_bar = !vm.count("quiet") && isatty(STDERR_FILENO);
   options.stop = stop_on_signals();

@@ -107,7 +107,10 @@ class RunLock {
       : fd_(open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
     if (fd_ < 0)
       throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-    held_ = flock(fd_, wait ? LOCK_EX : LOCK_EX | LOCK_NB) == 0;
+    // A stop signal (its handler is installed without SA_RESTART) interrupts a blocking wait:
+    // wait on, since the write it guards is short and the stop is honoured right after it.
+    do held_ = flock(fd_, wait ? LOCK_EX : LOCK_EX | LOCK_NB) == 0;
+    while (!held_ && errno == EINTR);
     if (!held_ && errno != EWOULDBLOCK) {  // not "held by another": no locks here at all
       const std::string why = std::strerror(errno);
       close(fd_);

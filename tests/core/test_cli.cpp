@@ -76,12 +76,12 @@ TEST(BadInput, KickPeriodAndClogTimeBelowAMicrosecond) {
                  "experiment.clog_time = 1e-7 is outside the allowed range [1e-06, 1e+09] s");
 }
 
-// A Box2D step of 1e-300 s overflowed the step count: "simulated" 0.5 s in which nothing moved.
 // At 1e-300 s every frame fell at t = 0: the run hung, writing frames.
 TEST(BadInput, FramesCloserThanAMicrosecond) {
   expect_refused({"--frames", "1e-300"}, "run.frames = 1e-300 s: frames must be at least 1e-06 s");
 }
 
+// A Box2D step of 1e-300 s overflowed the step count: "simulated" 0.5 s in which nothing moved.
 TEST(BadInput, Box2DTimeStepBelowAMicrosecond) {
   expect_refused({"--engine", "box2d", "--set", "box2d.time_step=1e-300"},
                  "box2d.time_step = 1e-300 is outside the allowed range [1e-06, 1] s");
@@ -127,9 +127,12 @@ TEST(BadInput, Box2DTimeStepLongerThanTheKickPeriod) {
 TEST(BadInput, ReinjectionGapWiderThanTheSilo) {
   expect_refused({"--set", "experiment.reinjection_gap=1"},
                  "experiment.reinjection_gap = 1 m leaves no room for a re-injected disk");
-  expect_refused(
-      {"--set", "experiment.reinjection=top", "--set", "experiment.reinjection_gap=0.45"},
-      "leaves no room");
+  // Below the top: in a silo whose straight part is 0.24 m high the height binds (0.24 - 0.065 m).
+  for (const char* mode : {"column", "top"})
+    expect_refused(
+        {"--set", std::string("experiment.reinjection=") + mode, "--set", "silo.total_height=1.6",
+         "--set", "experiment.n_disks=10", "--set", "experiment.reinjection_gap=0.2"},
+        "it must be below 0.175 m");
 }
 
 // Running again into the folder of a finished run replaced its files without a word.
@@ -149,8 +152,20 @@ TEST(BadInput, AFolderThatHoldsARunIsNotOverwritten) {
     run_command(args);
     ADD_FAILURE() << "ran again into " << out;
   } catch (const SettingsError& e) {
-    EXPECT_NE(std::string(e.what()).find("already holds a run (config.ini): give another folder, "
-                                         "remove this one, or continue it with --resume"),
+    // (a Box2D run has no checkpoint: --resume is not offered)
+    EXPECT_NE(std::string(e.what()).find("already holds a run (config.ini): give another folder "
+                                         "or remove this one"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--resume"), std::string::npos) << e.what();
+  }
+  std::ofstream(out / "checkpoint.cbor") << "x";  // (what an unfinished edmd run leaves)
+  try {
+    run_command(args);
+    ADD_FAILURE() << "ran again into " << out;
+  } catch (const SettingsError& e) {
+    EXPECT_NE(std::string(e.what()).find(", or continue it from its checkpoint with --resume " +
+                                         out.string()),
               std::string::npos)
         << e.what();
   }

@@ -68,8 +68,6 @@ TEST(EdmdEngine, BallDroppedOnFloor) {
   EXPECT_EQ(eng.counters()["events_total"].get<long long>(), events);
 }
 
-// Two disks head-on without gravity: momentum conserved, the energy lost is (1 - e^2) of the
-// kinetic energy of the relative motion.
 // The cell grid's rows are 2 R (1 + 1e-6) high from the scene's lowest point less one row
 // (edmd_setup.cpp). A disk at rest exactly on a row boundary, linked to the cell above, used to
 // fall through the floor: its downward crossing was at t = 0, which was refused, so it never left
@@ -120,6 +118,8 @@ TEST(EdmdEngine, ABounceOnACellBoundaryKeepsTheDiskBetweenTheWalls) {
   EXPECT_EQ(runs, 45);
 }
 
+// Two disks head-on without gravity: momentum conserved, the energy lost is (1 - e^2) of the
+// kinetic energy of the relative motion.
 TEST(EdmdEngine, HeadOnCollision) {
   Scene s;
   s.gravity = Vec2::Zero();

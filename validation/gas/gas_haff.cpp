@@ -30,8 +30,8 @@
 // reports, on a coarse grid of about 50 disks a cell: the flow fraction F = (sum over cells of
 // |P_cell|^2 / 2 M_cell) / E, about cells/N for uncorrelated velocities, and the density
 // fluctuation D = var(n_cell) / mean(n_cell), each relative to its value at t = 0; agreement
-// "ends" at the first sample where |T / T_Haff - 1| exceeds the threshold (5 %: twice the a2
-// drift at 1 + t/t0 = 10).
+// "ends" at the first sample where |T / T_Haff - 1| exceeds the threshold (5 %: about five times
+// the a2 drift of 0.9 % at 1 + t/t0 = 10).
 //
 // Per collision the same theory says dT/dtau = -(1 - e^2) T / 2 (tau: collisions per disk), so
 // T_tau = T0 exp(-(1 - e^2) tau / 2) whatever the collision frequency: T/T_tau tests the loss per
