@@ -17,9 +17,10 @@
 # their last checkpoint (every simulated second; the re-submitted task continues them). Override
 # the binary with CLOGSIM=/path/to/clogsim.
 #
-# One MPI job instead of an array (a build with -DCLOGSIM_MPI=ON): `srun clogsim sweep CONFIG
-# --out DIR` or `mpirun clogsim sweep CONFIG --out DIR`, which hands out realizations dynamically
-# and writes results.csv itself.
+# One MPI job instead of an array (a build with -DCLOGSIM_MPI=ON): `srun --kill-on-bad-exit=1
+# clogsim sweep CONFIG --out DIR` or `mpirun clogsim sweep CONFIG --out DIR`, which hands out
+# realizations dynamically and writes results.csv itself. (Without --kill-on-bad-exit, a rank
+# that crashes leaves the others running, and rank 0 waiting for its result until the time limit.)
 #
 #SBATCH --job-name=clogsim-sweep
 #SBATCH --cpus-per-task=4

@@ -10,8 +10,11 @@
 // flight; its main thread sleeps between polls. When all is done rank 0 rebuilds results.csv
 // from the run folders, exactly as a local sweep does, so the results do not depend on P.
 //
-// DIR must be on a file system that every rank sees. A rank that crashes takes the MPI job down;
-// re-running the same command resumes it like a local sweep (finished realizations are kept).
+// DIR must be on a file system that every rank sees. A rank that crashes takes the MPI job down
+// under mpirun, and under srun with --kill-on-bad-exit=1; without it the other ranks go on, and
+// rank 0 waits for the dead rank's result until the job's time limit (it has no way to tell a
+// dead rank from a long realization). Re-running the same command resumes it like a local sweep
+// (finished realizations are kept).
 #include <mpi.h>
 
 #include <chrono>
