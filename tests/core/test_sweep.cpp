@@ -6,6 +6,7 @@
 // last (wall_seconds) must be byte-identical.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
@@ -374,6 +375,41 @@ TEST(Sweep, ARunningOrForeignRealizationIsLeftAlone) {
   EXPECT_EQ(run_sweep_item(*plan, item, out, nullptr), 1);
   EXPECT_EQ(slurp(run / "summary.json"), summary);
   EXPECT_EQ(slurp(run / "config.ini"), config);
+  fs::remove_all(dir);
+}
+
+// A stop signal arriving while write_results waits for another sweep's lock on results.csv (the
+// sweep's handlers have no SA_RESTART) made flock fail with EINTR, and the sweep threw "cannot
+// lock ... file system with flock" instead of waiting on and then stopping cleanly.
+extern "C" void ignore_alarm(int) {}
+
+TEST(Sweep, TheResultsLockWaitsOnThroughASignal) {
+  const fs::path dir = scratch("lock_signal");
+  const auto plan = SweepPlan::load(write(dir / "tiny.ini", pure_sweep("box2d", 1)));
+  const fs::path out = dir / "out";
+  fs::create_directories(out / "runs");
+  const int fd = ::open((out / "runs" / "results.csv.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);  // another sweep writing results.csv
+  struct sigaction on_alarm {
+  }, before{};
+  on_alarm.sa_handler = ignore_alarm;
+  sigemptyset(&on_alarm.sa_mask);
+  on_alarm.sa_flags = 0;  // no SA_RESTART, as in the sweep
+  ASSERT_EQ(sigaction(SIGALRM, &on_alarm, &before), 0);
+  const pthread_t waiter = pthread_self();
+  std::thread other([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    pthread_kill(waiter, SIGALRM);  // interrupts the wait
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    close(fd);  // the other sweep is done
+  });
+  std::vector<std::string> missing;
+  EXPECT_NO_THROW(missing = write_results(*plan, out, false));
+  other.join();
+  sigaction(SIGALRM, &before, nullptr);
+  EXPECT_EQ(missing.size(), 1u);
+  EXPECT_TRUE(fs::exists(out / "results.csv"));
   fs::remove_all(dir);
 }
 
