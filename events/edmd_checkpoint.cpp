@@ -10,10 +10,13 @@
 // same events has the same top at every step. The scratch marks of the sleep groups are not
 // saved: a mark only counts when it equals the current stamp, which is saved, and every use starts
 // with a fresh stamp.
+#include <algorithm>
+#include <array>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "events/edmd_engine.hpp"
 
@@ -189,41 +192,58 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       at_kick = f.at("at_kick").get<long long>();
     }
 
-    // Everything read: now replace the state.
-    disks_ = std::move(restored);
-    heads_ = s.at("heads").get<std::vector<int>>();
-    for (std::size_t w = 0; w < wall_live_.size(); ++w)
-      wall_live_[w] = s.at("wall_live")[w].get<bool>();
-    for (std::size_t c = 0; c < corners_.size(); ++c)
-      corners_[c].live_walls = s.at("corner_live_walls")[c].get<int>();
-    queue_ = std::move(queue);
-    time_ = s.at("time").get<double>();
-    std::fill(mark_.begin(), mark_.end(), 0);
-    stamp_ = s.at("stamp").get<std::uint64_t>();
-    lift_disk_ = s.at("lift_disk").get<int>();
-    lift_delta_ = vec(s.at("lift_delta"));
-    stall_mark_ = s.at("stall_mark").get<double>();
-    stall_count_ = s.at("stall_count").get<long long>();
-    recent_ = recent;
-    recent_count_ = s.at("recent_count").get<long long>();
-    virial_ = s.at("virial").get<double>();
-    kinetic_integral_ = s.at("kinetic_integral").get<double>();
-    for (int k = 0; k < kNumEventKinds; ++k) executed_[k] = s.at("executed").at(k).get<long long>();
-    const nlohmann::json& c = s.at("other_counters");
+    const auto heads = s.at("heads").get<std::vector<int>>();
+    const auto wall_live = s.at("wall_live").get<std::vector<bool>>();
+    const auto corner_live = s.at("corner_live_walls").get<std::vector<int>>();
+    const double time = s.at("time").get<double>();
+    const auto stamp = s.at("stamp").get<std::uint64_t>();
+    const int lift_disk = s.at("lift_disk").get<int>();
+    const Vec2 lift_delta = vec(s.at("lift_delta"));
+    const double stall_mark = s.at("stall_mark").get<double>();
+    const auto stall_count = s.at("stall_count").get<long long>();
+    const auto recent_count = s.at("recent_count").get<long long>();
+    const double virial = s.at("virial").get<double>();
+    const double kinetic_integral = s.at("kinetic_integral").get<double>();
+    decltype(executed_) executed{};
+    for (int k = 0; k < kNumEventKinds; ++k) executed[k] = s.at("executed").at(k).get<long long>();
     long long* counters[] = {&stale_,  &rejected_, &predictions_,  &sleeps_,
                              &wakes_,  &lifts_,    &elastic_tc_,   &kicks_,
                              &nudges_, &jams_,     &forced_sleeps_};
-    for (std::size_t k = 0; k < std::size(counters); ++k) *counters[k] = c.at(k).get<long long>();
-    // Checkpoints from before the energy audit (1fad59e and earlier) have none: it counts from
-    // the resumption on.
-    energy_gains_ = 0;
-    largest_energy_gain_ = 0.0;
+    std::array<long long, std::size(counters)> counter_values{};
+    for (std::size_t k = 0; k < std::size(counters); ++k)
+      counter_values[k] = s.at("other_counters").at(k).get<long long>();
+    // Checkpoints from before the energy audit (1fad59e and earlier) have none, nor those from
+    // before this counter (0e266f1 and earlier): they count from the resumption on.
+    long long energy_gains = 0;
+    double largest_energy_gain = 0.0;
     if (s.contains("energy_audit")) {
-      energy_gains_ = s.at("energy_audit").at(0).get<long long>();
-      largest_energy_gain_ = s.at("energy_audit").at(1).get<double>();
+      energy_gains = s.at("energy_audit").at(0).get<long long>();
+      largest_energy_gain = s.at("energy_audit").at(1).get<double>();
     }
-    // Likewise for checkpoints from before this counter (0e266f1 and earlier).
-    forced_unsupported_ = s.value("forced_unsupported", 0LL);
+    const long long forced_unsupported = s.value("forced_unsupported", 0LL);
+
+    // Everything read (a state refused above leaves the engine as it was): now replace it.
+    disks_ = std::move(restored);
+    heads_ = heads;
+    for (std::size_t w = 0; w < wall_live_.size(); ++w) wall_live_[w] = wall_live[w];
+    for (std::size_t c = 0; c < corners_.size(); ++c) corners_[c].live_walls = corner_live[c];
+    queue_ = std::move(queue);
+    time_ = time;
+    std::fill(mark_.begin(), mark_.end(), 0);
+    stamp_ = stamp;
+    lift_disk_ = lift_disk;
+    lift_delta_ = lift_delta;
+    stall_mark_ = stall_mark;
+    stall_count_ = stall_count;
+    recent_ = recent;
+    recent_count_ = recent_count;
+    virial_ = virial;
+    kinetic_integral_ = kinetic_integral;
+    executed_ = executed;
+    for (std::size_t k = 0; k < std::size(counters); ++k) *counters[k] = counter_values[k];
+    energy_gains_ = energy_gains;
+    largest_energy_gain_ = largest_energy_gain;
+    forced_unsupported_ = forced_unsupported;
     forced_since_ = std::move(since);
     forced_unsupported_seconds_ = frozen_seconds;
     forced_unsupported_longest_ = frozen_longest;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/settings.hpp"
@@ -26,13 +27,19 @@ void EdmdEngine::apply_impulses(const std::vector<Vec2>& impulses) {
     update(i);
     if (impulses[k].squaredNorm() > 0.0) kicked.push_back(i);
   }
+  // The unsupported forced sleepers this kick wakes (counted after the cascade: a kick may leave
+  // some asleep, e.g. with zero impulses), and whether they are supported now, before it.
   ++stamp_;  // supported(): walls, corners and sleepers only
+  std::vector<std::pair<int, bool>> frozen;
   for (std::size_t k = 0; k < disks_.size(); ++k)
-    if (disks_[k].asleep && forced_since_[k] >= 0.0) {
-      ++forced_until_kick_;
-      if (!supported(static_cast<int>(k))) ++forced_unsupported_at_kick_;
-    }
+    if (disks_[k].asleep && forced_since_[k] >= 0.0)
+      frozen.emplace_back(static_cast<int>(k), supported(static_cast<int>(k)));
   wake_cascade(kicked);
+  for (const auto& [k, held] : frozen)
+    if (!disks_[k].asleep) {
+      ++forced_until_kick_;
+      if (!held) ++forced_unsupported_at_kick_;
+    }
   for (int i : kicked) {
     disks_[i].vel += impulses[i] * disks_[i].inv_mass;
     ++disks_[i].count;

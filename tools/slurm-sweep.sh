@@ -20,7 +20,9 @@
 # One MPI job instead of an array (a build with -DCLOGSIM_MPI=ON): `srun --kill-on-bad-exit=1
 # clogsim sweep CONFIG --out DIR` or `mpirun clogsim sweep CONFIG --out DIR`, which hands out
 # realizations dynamically and writes results.csv itself. (Without --kill-on-bad-exit, a rank
-# that crashes leaves the others running, and rank 0 waiting for its result until the time limit.)
+# that crashes leaves the others running, and rank 0 waiting for its result until the time limit;
+# with it, a rank stopped by a signal of its own (exit 130) ends the whole step too, and the same
+# command resumes from the checkpoints.)
 #
 #SBATCH --job-name=clogsim-sweep
 #SBATCH --cpus-per-task=4

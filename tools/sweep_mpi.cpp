@@ -13,7 +13,8 @@
 // DIR must be on a file system that every rank sees. A rank that crashes takes the MPI job down
 // under mpirun, and under srun with --kill-on-bad-exit=1; without it the other ranks go on, and
 // rank 0 waits for the dead rank's result until the job's time limit (it has no way to tell a
-// dead rank from a long realization). Re-running the same command resumes it like a local sweep
+// dead rank from a long realization); with it, a worker that stops on a signal of its own (exit
+// 130, below) ends the step as well. Re-running the same command resumes it like a local sweep
 // (finished realizations are kept).
 #include <mpi.h>
 

@@ -399,9 +399,11 @@ TEST(Sweep, TheResultsLockWaitsOnThroughASignal) {
   ASSERT_EQ(sigaction(SIGALRM, &on_alarm, &before), 0);
   const pthread_t waiter = pthread_self();
   std::thread other([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    pthread_kill(waiter, SIGALRM);  // interrupts the wait
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    for (int k = 0; k < 10; ++k) {  // (several: the first may come before the wait has begun)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      pthread_kill(waiter, SIGALRM);  // interrupts the wait
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     close(fd);  // the other sweep is done
   });
   std::vector<std::string> missing;

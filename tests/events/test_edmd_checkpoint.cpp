@@ -106,6 +106,14 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   bad["disks"][kN - 1]["cell"] = -5;
   EXPECT_THROW(fresh.restore_state(bad), std::invalid_argument);
   EXPECT_EQ(fresh.save_state(), before);
+  // Also when what is missing comes after the disks and the queue (it used to be read after they
+  // had been replaced, and left the engine half restored).
+  for (const char* key : {"stamp", "other_counters", "kinetic_integral"}) {
+    nlohmann::json late = state;
+    late.erase(key);
+    EXPECT_THROW(fresh.restore_state(late), std::invalid_argument) << key;
+    EXPECT_EQ(fresh.save_state(), before) << key;
+  }
 }
 
 // A checkpoint written before the energy audit existed (no "energy_audit"), or before the time of

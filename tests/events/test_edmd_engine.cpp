@@ -410,8 +410,15 @@ TEST(EdmdEngine, AForcedSleepTheSupportTestWouldNotHoldIsCounted) {
     eng.advance(0.7);
     EXPECT_NEAR(eng.counters()["forced_sleeps_unsupported_seconds"].get<double>(), frozen + 0.2,
                 1e-12);
+    eng.apply_impulses({Vec2::Zero()});  // wakes nothing: nothing counted
+    EXPECT_EQ(eng.counters()["forced_sleeps_unsupported_until_kick"].get<long long>(), 0);
+    EXPECT_TRUE(eng.asleep(0));
     eng.apply_impulses({Vec2(0.0, 1e-6)});
     const auto k = eng.counters();
+    // Closed by the wake, not only summed up to now by counters():
+    const nlohmann::json saved = eng.save_state()["forced_unsupported_frozen"];
+    EXPECT_EQ(saved["since"][0].get<double>(), -1.0);
+    EXPECT_NEAR(saved["seconds"].get<double>(), frozen + 0.2, 1e-12);
     EXPECT_EQ(k["asleep_now"].get<long long>(), 0);
     EXPECT_EQ(k["forced_sleeps_unsupported_until_kick"].get<long long>(), 1);
     EXPECT_EQ(k["forced_sleeps_unsupported_at_kick"].get<long long>(), 1);
