@@ -795,14 +795,22 @@ std::string EdmdEngine::describe_event(const Event& ev) const {
   return s.str();
 }
 
+// Every pair and every disk-wall contact that can have changed since the last check: two sleepers
+// that fell asleep before now (t < time_) do not move, and were checked after the event at which
+// the later of them fell asleep (its t was time_ then), as was a sleeper against its walls. So
+// only the "moving" disks (awake, or asleep since this instant) are scanned, each against every
+// neighbour and its walls: the cost follows the awake disks, not all of them.
 void EdmdEngine::check_overlaps(const Event& ev) const {
   const int n = static_cast<int>(disks_.size());
+  auto moving = [&](const Disk& d) { return !d.asleep || d.t == time_; };
   for (int i = 0; i < n; ++i) {
     const Disk& a = disks_[i];
+    if (!moving(a)) continue;
     const Vec2 p = position_at(a, time_);
     for_neighbour_disks(a.cell, [&](int j) {
-      if (j <= i) return;
+      if (j == i) return;
       const Disk& b = disks_[j];
+      if (j < i && moving(b)) return;  // checked from j
       const double dist = min_image(p - position_at(b, time_)).norm();
       const double overlap = a.radius + b.radius - dist;
       if (overlap > kOverlapTolerance * std::min(a.radius, b.radius))

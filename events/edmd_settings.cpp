@@ -14,7 +14,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void EdmdSettings::describe(SettingsRegistry& r) {
   r.add("edmd.validate", &validate,
         "after every event, check that nothing overlaps by more than 1e-9 of the smaller radius "
-        "(slow)");
+        "(slow; on by default in sanitizer builds)");
   r.add("edmd.sleep_speed", &sleep_speed, "m/s",
         "a slow, statically supported disk falls asleep after a collision below this speed "
         "(0: never)",

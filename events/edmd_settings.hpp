@@ -9,10 +9,19 @@
 
 namespace clogsim {
 
+/// Builds with AddressSanitizer and UBSan (cmake -DCLOGSIM_SANITIZE=ON: `tools/test.sh --sanitize`,
+/// CI) validate by default, so that every event-driven run of their test suite is checked.
+#ifdef CLOGSIM_SANITIZE_BUILD
+inline constexpr bool kValidateByDefault = true;
+#else
+inline constexpr bool kValidateByDefault = false;
+#endif
+
 struct EdmdSettings {
   /// After every event, scan for overlaps (disk-disk, disk-wall) beyond 1e-9 of the smaller radius
-  /// and throw std::logic_error naming the event that broke it. Slow: for tests and debugging.
-  bool validate = false;
+  /// and throw std::logic_error naming the event that broke it; also makes the energy audit of
+  /// every collision fatal. Slow: for tests and debugging (on by default in sanitizer builds).
+  bool validate = kValidateByDefault;
 
   /// [m/s] A disk whose speed and rim speed |omega| R are both below this right after a collision,
   /// and that is statically supported by walls, corners and sleeping disks, falls asleep. 0 turns

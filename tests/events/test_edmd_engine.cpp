@@ -343,7 +343,12 @@ TEST(EdmdEngine, StallOfADiskTooFastForTheClockNamesTheSpeed) {
   s.walls.push_back({{Vec2(0, 1), Vec2(1, 1)}, false});
   s.material.restitution = 1.0;
   add_disk(s, 1e-5, Vec2(0.5, 0.5), Vec2(2e5, 7e4));
-  EdmdEngine eng(s, EdmdSettings{});
+  // Not validated (the sanitizer build's default): one ulp of the clock (2e-19 s at t = 2e-3 s)
+  // moves this disk 4e-14 m, beyond 1e-9 of its radius, so the overlap check fires first; that
+  // the clock cannot time its contacts is what the stall message is to say.
+  EdmdSettings set;
+  set.validate = false;
+  EdmdEngine eng(s, set);
   const std::string msg = stall_message(eng, 2.0);
   EXPECT_NE(msg.find("stalled"), std::string::npos) << "no stall detected: " << msg;
   EXPECT_NE(msg.find("too fast for its contacts to be timed"), std::string::npos) << msg;
@@ -426,6 +431,39 @@ TEST(EdmdEngine, AForcedSleepTheSupportTestWouldNotHoldIsCounted) {
     EXPECT_EQ(k["forced_sleeps_unsupported_longest"].get<double>(),
               k["forced_sleeps_unsupported_seconds"].get<double>());  // one sleep
   }
+}
+
+// Validate mode fails loudly with the event after which something overlaps. A disk put (by
+// place_disk, which checks nothing) 0.1 mm into a sleeper, or into the floor, is caught after the
+// next event, which names both; without validate mode the same run goes on.
+TEST(EdmdEngine, ValidateModeNamesTheEventAfterWhichDisksOverlap) {
+  for (const bool into_the_floor : {false, true})
+    for (const bool validate : {true, false}) {
+      Scene s = box_scene(1.0, 1.0);
+      add_disk(s, kRo, Vec2(0.3, kRo));
+      add_disk(s, kRo, Vec2(0.7, kRo));
+      EdmdSettings set;
+      set.validate = validate;
+      EdmdEngine eng(s, set);
+      eng.advance(1.0);
+      ASSERT_TRUE(eng.asleep(0));
+      const Vec2 at = into_the_floor ? Vec2(0.7, kRo - 1e-4) : Vec2(0.3, 3.0 * kRo - 1e-4);
+      eng.place_disk(1, at);
+      if (!validate) {
+        EXPECT_NO_THROW(eng.advance(1.1));
+        continue;
+      }
+      try {
+        eng.advance(1.1);
+        ADD_FAILURE() << "no overlap found, into the floor: " << into_the_floor;
+      } catch (const std::logic_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(into_the_floor ? "disk 1 overlaps wall" : "disks 0 and 1 overlap by"),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(what.find(" after "), std::string::npos) << what;
+      }
+    }
 }
 
 // A stack of two on a removable lid: it sleeps; removing the lid wakes both (cascade) and they
@@ -568,7 +606,7 @@ TEST(EdmdEngine, SettingsAndCounters) {
   const auto j = eng.settings();
   EXPECT_TRUE(j.contains("edmd"));
   EXPECT_EQ(j["edmd"]["tc"].get<double>(), EdmdSettings{}.tc);
-  EXPECT_EQ(j["edmd"]["validate"].get<bool>(), false);
+  EXPECT_EQ(j["edmd"]["validate"].get<bool>(), kValidateByDefault);
   const auto c = eng.counters();
   EXPECT_TRUE(c["events"].contains("disk-disk"));
   EXPECT_EQ(eng.name(), "edmd");

@@ -131,14 +131,18 @@ CaseResult run_case(const Options& o, double e, double phi) {
   const Scene lattice = lattice_gas(o.side * o.side, phi, 1.0, o.seed);
   const int n = static_cast<int>(lattice.disks.size());
   const double chi = henderson_contact(phi);
+  // Not validated, even in the sanitizer build whose default it is: its scan of every disk after
+  // every event is O(N) per event at N = 2500 (test_edmd_periodic validates the gas instead).
   EdmdSettings elastic_settings;
   elastic_settings.tc = 0.0;
+  elastic_settings.validate = false;
   EdmdEngine warm(lattice, elastic_settings);
   warm.advance(100.0 / enskog_collision_rate(phi, chi, 1.0));
   const Scene scene = continue_with(lattice, warm, e);
 
   EdmdSettings settings;
   settings.tc = o.tc;
+  settings.validate = false;
   EdmdEngine engine(scene, settings);
   const double t_initial = translational_energy(scene, engine) / n;
   const double omega0 = enskog_collision_rate(phi, chi, t_initial);
