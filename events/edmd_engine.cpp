@@ -83,6 +83,9 @@
 //    Its cage may hold awake disks, which can move away: a forced sleeper that the support test
 //    (walls, corners, sleepers) would not hold is counted ("forced_sleeps_unsupported"); it stays
 //    where it is until something wakes it (a kick, an impact above wake_speed, a wake cascade).
+//    How long such disks stay frozen is counted too: "forced_sleeps_unsupported_seconds" (disk-
+//    seconds), "_longest", "_until_kick" (woken by a kick) and "_at_kick" (of those, still not
+//    held by walls, corners and sleepers at the kick).
 //  * STALL GUARD (edmd.stall_events, edmd.stall_time): more than stall_events events while time
 //    advances by less than stall_time throws std::runtime_error naming the last events.
 // Without gravity nothing sleeps (nothing needs support).
