@@ -10,7 +10,8 @@
 namespace clogsim {
 
 /// Builds with AddressSanitizer and UBSan (cmake -DCLOGSIM_SANITIZE=ON: `tools/test.sh --sanitize`,
-/// CI) validate by default, so that every event-driven run of their test suite is checked.
+/// CI) validate by default, so that the event-driven runs of their test suite are checked (two
+/// opt out: gas_haff, and the stall test of a disk too fast for the clock).
 #ifdef CLOGSIM_SANITIZE_BUILD
 inline constexpr bool kValidateByDefault = true;
 #else

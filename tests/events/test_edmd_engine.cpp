@@ -434,10 +434,13 @@ TEST(EdmdEngine, AForcedSleepTheSupportTestWouldNotHoldIsCounted) {
 }
 
 // Validate mode fails loudly with the event after which something overlaps. A disk put (by
-// place_disk, which checks nothing) 0.1 mm into a sleeper, or into the floor, is caught after the
-// next event, which names both; without validate mode the same run goes on.
+// place_disk, which checks nothing) 0.1 mm into a sleeper from above (it hits it at once), beside
+// it on the floor (it hits only the floor: the sleeper has no event, and is found from the moving
+// disk), or into the floor, is caught after the next event, which names both; without validate
+// mode the same run goes on.
 TEST(EdmdEngine, ValidateModeNamesTheEventAfterWhichDisksOverlap) {
-  for (const bool into_the_floor : {false, true})
+  enum Where { kAbove, kBeside, kIntoTheFloor };
+  for (const Where where : {kAbove, kBeside, kIntoTheFloor})
     for (const bool validate : {true, false}) {
       Scene s = box_scene(1.0, 1.0);
       add_disk(s, kRo, Vec2(0.3, kRo));
@@ -447,7 +450,9 @@ TEST(EdmdEngine, ValidateModeNamesTheEventAfterWhichDisksOverlap) {
       EdmdEngine eng(s, set);
       eng.advance(1.0);
       ASSERT_TRUE(eng.asleep(0));
-      const Vec2 at = into_the_floor ? Vec2(0.7, kRo - 1e-4) : Vec2(0.3, 3.0 * kRo - 1e-4);
+      const Vec2 at = where == kAbove    ? Vec2(0.3, 3.0 * kRo - 1e-4)
+                      : where == kBeside ? Vec2(0.3 + 2.0 * kRo - 1e-4, kRo)
+                                         : Vec2(0.7, kRo - 1e-4);
       eng.place_disk(1, at);
       if (!validate) {
         EXPECT_NO_THROW(eng.advance(1.1));
@@ -455,12 +460,15 @@ TEST(EdmdEngine, ValidateModeNamesTheEventAfterWhichDisksOverlap) {
       }
       try {
         eng.advance(1.1);
-        ADD_FAILURE() << "no overlap found, into the floor: " << into_the_floor;
+        ADD_FAILURE() << "no overlap found, case " << where;
       } catch (const std::logic_error& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find(into_the_floor ? "disk 1 overlaps wall" : "disks 0 and 1 overlap by"),
-                  std::string::npos)
-            << what;
+        if (where == kIntoTheFloor)
+          EXPECT_NE(what.find("disk 1 overlaps wall"), std::string::npos) << what;
+        else
+          EXPECT_TRUE(what.find("disks 0 and 1 overlap by") != std::string::npos ||
+                      what.find("disks 1 and 0 overlap by") != std::string::npos)
+              << what;
         EXPECT_NE(what.find(" after "), std::string::npos) << what;
       }
     }
