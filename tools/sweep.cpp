@@ -423,7 +423,7 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
                    "clogsim sweep: %s: another process is running it (it holds %s): left to "
                    "that one; run this sweep again once it has ended\n",
                    item.name.c_str(), lock_file.c_str());
-      return 1;
+      return kLeftToAnotherProcess;
     }
     // Read again under the lock: another process may have finished it since the sweep listed it.
     std::string why;
@@ -508,7 +508,7 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
   SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every,
                          plan.settings_json()["run"]["duration"].get<double>());
   std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, bad = 0;
+  std::size_t next = 0, bad = 0, left = 0;
   bool forwarded = false;
   const pid_t parent = getpid();
   while ((next < todo.size() && !g_stop) || !running.empty()) {
@@ -535,7 +535,10 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
         continue;
       }
       const int status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      if (status != 0) ++bad;
+      if (status == kLeftToAnotherProcess)
+        ++left;
+      else if (status != 0)
+        ++bad;
       progress.finished(plan.items()[it->second], status);
       // results.csv grows as realizations finish, so that it is current while a long sweep runs
       // and after a kill (shards leave it to --merge: several processes share the folder)
@@ -566,7 +569,7 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
                  shard_k, shard_n, dir.c_str());
   }
   if (g_stop) return 130;
-  return bad > 0 ? 1 : 0;
+  return bad > 0 ? 1 : left > 0 ? kLeftToAnotherProcess : 0;
 }
 
 int merge(const fs::path& dir) {
@@ -607,6 +610,8 @@ const char* kSweepHelp =
     "continue from their last checkpoint, every simulated second). A realization run, or\n"
     "checkpointed, with other settings fails with the setting named, and its folder is kept;\n"
     "one that another process is running (it holds DIR/runs/<name>.lock) is left to it.\n"
+    "Exit status: 0 all done, 1 a realization failed, 130 stopped by a signal, 75 none failed\n"
+    "but some were left to other processes (run the command again once they have ended).\n"
     "\n"
     "SWEEP_CONFIG is a run config (clogsim config) plus a section\n"
     "  [sweep]\n"

@@ -104,7 +104,13 @@ std::vector<std::string> write_results(const SweepPlan& plan, const std::filesys
 std::vector<std::size_t> pending_items(const SweepPlan& plan, const std::filesystem::path& dir,
                                        int shard_k, int shard_n, std::size_t* slice_size);
 
-/// Runs one realization in this process: 0 done, 130 interrupted, 1 failed (message on stderr).
+/// The status of a realization that another process holds the lock of (it is running it): left
+/// to that one, neither done nor failed. A sweep that left some and had no failure exits with it
+/// (sysexits' EX_TEMPFAIL: run it again once the other has ended).
+constexpr int kLeftToAnotherProcess = 75;
+
+/// Runs one realization in this process: 0 done, 130 interrupted, kLeftToAnotherProcess, or 1
+/// failed (message on stderr).
 int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const std::filesystem::path& dir,
                    const std::atomic<bool>* stop);
 
@@ -177,7 +183,7 @@ class SweepProgress {
  private:
   void log_running();
   std::vector<RunningPace> running_paces() const;  // of those with a summary.json yet
-  std::size_t total_, done_, to_run_, ran_ = 0, failed_ = 0;
+  std::size_t total_, done_, to_run_, ran_ = 0, failed_ = 0, left_ = 0;
   std::filesystem::path dir_;
   double log_every_, duration_;
   bool tty_;

@@ -93,14 +93,17 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
   try {
     SweepProgress progress(slice, slice - todo.size(), todo.size(), dir, log_every,
                            plan->settings_json()["run"]["duration"].get<double>());
-    std::size_t next = 0, bad = 0;
+    std::size_t next = 0, bad = 0, left = 0;
     int stopped = 0;  // workers told to stop
     std::thread own;
     std::atomic<int> own_status{-1};
     std::size_t own_item = 0;
     bool own_busy = false;
     auto record = [&](std::size_t index, int st) {
-      if (st != 0) ++bad;
+      if (st == kLeftToAnotherProcess)
+        ++left;
+      else if (st != 0)
+        ++bad;
       progress.finished(plan->items()[index], st);
       // current while the job runs, as in sweep_local (shards leave it to --merge)
       if (st == 0 && shard_n == 0) write_results(*plan, dir, false);
@@ -162,7 +165,7 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
                    "`clogsim sweep --merge %s`\n",
                    shard_k, shard_n, dir.c_str());
     }
-    status = stop ? 130 : bad > 0 ? 1 : 0;
+    status = stop ? 130 : bad > 0 ? 1 : left > 0 ? kLeftToAnotherProcess : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "clogsim sweep: error: %s\n", e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);

@@ -72,6 +72,9 @@ void SweepProgress::finished(const SweepItem& item, int status) {
     } catch (const std::exception&) {
       what = "done";
     }
+  } else if (status == kLeftToAnotherProcess) {
+    ++left_;
+    what = "left to the process running it";
   } else {
     ++failed_;
     what = status == 130  ? "interrupted"
@@ -90,7 +93,7 @@ void SweepProgress::redraw() {
     return;
   }
   const double elapsed = now - start_;
-  const std::size_t left = to_run_ - ran_ - failed_;
+  const std::size_t left = to_run_ - ran_ - failed_ - left_;
   // The running realizations' pace (which counts what they have done: an event-driven one takes
   // hours), else the time per finished realization.
   if (now - last_eta_read_ >= 5.0) {
@@ -166,8 +169,10 @@ void SweepProgress::log_running() {
 
 void SweepProgress::end() {
   if (tty_) std::fprintf(stderr, "\n");
-  std::fprintf(stderr, "clogsim sweep: %zu/%zu done, %zu failed or interrupted, %.1f s\n", done_,
-               total_, failed_, now_seconds() - start_);
+  std::fprintf(
+      stderr, "clogsim sweep: %zu/%zu done, %zu failed or interrupted, %.1f s%s\n", done_, total_,
+      failed_, now_seconds() - start_,
+      left_ == 0 ? "" : ("; " + std::to_string(left_) + " left to other processes").c_str());
 }
 
 }  // namespace clogsim

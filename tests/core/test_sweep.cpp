@@ -357,7 +357,7 @@ TEST(Sweep, ARunningOrForeignRealizationIsLeftAlone) {
     const int fd = ::open((out / "runs" / (item.name + ".lock")).c_str(), O_RDWR | O_CREAT, 0644);
     ASSERT_GE(fd, 0);
     ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
-    EXPECT_EQ(run_sweep_item(*plan, item, out, nullptr), 1);
+    EXPECT_EQ(run_sweep_item(*plan, item, out, nullptr), kLeftToAnotherProcess);
     EXPECT_FALSE(fs::exists(run)) << "a realization held by another process was started";
     close(fd);
   }
@@ -375,6 +375,36 @@ TEST(Sweep, ARunningOrForeignRealizationIsLeftAlone) {
   EXPECT_EQ(run_sweep_item(*plan, item, out, nullptr), 1);
   EXPECT_EQ(slurp(run / "summary.json"), summary);
   EXPECT_EQ(slurp(run / "config.ini"), config);
+  fs::remove_all(dir);
+}
+
+// A whole sweep beside another process that runs one of its realizations: it runs the rest, says
+// which it left and to whom, counts it as neither done nor failed (it used to print "FAILED: exit
+// status 1" and exit 1, as if the realization had broken), and exits 75; once the other has
+// ended, the same command completes the sweep and exits 0.
+TEST(Sweep, ASweepBesideAnotherProcessLeavesItsRealizationAndSaysSo) {
+  const fs::path dir = scratch("beside");
+  const fs::path ini = write(dir / "tiny.ini", pure_sweep("box2d", 2));
+  const auto plan = SweepPlan::load(ini);
+  const fs::path out = dir / "out", log = dir / "log";
+  fs::create_directories(out / "runs");
+  const std::string held = plan->items().at(0).name, other = plan->items().at(1).name;
+  const int fd =
+      ::open((out / "runs" / (held + ".lock")).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ(run({"sweep", ini.string(), "--out", out.string()}, log), kLeftToAnotherProcess);
+  close(fd);
+  const std::string said = slurp(log);
+  EXPECT_EQ(said.find("FAILED"), std::string::npos) << said;
+  EXPECT_NE(said.find(held + "  left to the process running it"), std::string::npos) << said;
+  EXPECT_NE(said.find("0 failed or interrupted"), std::string::npos) << said;
+  EXPECT_NE(said.find("1 left to other processes"), std::string::npos) << said;
+  EXPECT_EQ(run_state(*plan, plan->items().at(0), out), RunState::kMissing);
+  EXPECT_EQ(run_state(*plan, plan->items().at(1), out), RunState::kComplete) << other;
+
+  EXPECT_EQ(run({"sweep", ini.string(), "--out", out.string()}, log), 0);
+  EXPECT_EQ(run_state(*plan, plan->items().at(0), out), RunState::kComplete);
   fs::remove_all(dir);
 }
 
