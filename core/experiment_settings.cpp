@@ -79,6 +79,19 @@ void ExperimentSettings::validate() const {
        << " m";
     throw SettingsError(os.str());
   }
+  // N_a = round(chi N): at least one disk of each species the mixing ratio names (chi = 0.98 with
+  // 20 disks left no original disk, and Q_tilde was 0 for want of any).
+  if (n_added() >= n_disks) {
+    os << "experiment.mixing_ratio = " << mixing_ratio << " with experiment.n_disks = " << n_disks
+       << " leaves no original disk (N_a = round(chi N) = " << n_added()
+       << "): Q_tilde would have nothing to count";
+    throw SettingsError(os.str());
+  }
+  if (mixing_ratio > 0.0 && n_added() == 0) {
+    os << "experiment.mixing_ratio = " << mixing_ratio << " with experiment.n_disks = " << n_disks
+       << " gives no added disk (N_a = round(chi N) = 0): that is the pure system, chi = 0";
+    throw SettingsError(os.str());
+  }
   if (silo.hopper_height >= silo.total_height) {
     os << "silo.hopper_height = " << silo.hopper_height
        << " m must be below silo.total_height = " << silo.total_height << " m";

@@ -451,6 +451,16 @@ void validate_scene(const Scene& scene, const std::string& source) {
       fail(who + " has mass " + fmt(p.mass) + "; it must be positive and finite");
     if (!(p.inertia > 0.0) || !std::isfinite(p.inertia))
       fail(who + " has moment of inertia " + fmt(p.inertia) + "; it must be positive and finite");
+    // Speeds stay below light's, so a disk's energy stays below m c^2 (and I (c/r)^2): beyond
+    // 1e300 J the sums and products of energies overflow (a mass of 1e308 kg at 1 km/s wrote a
+    // kinetic energy of null).
+    constexpr double kMaxEnergy = 1e300;
+    const double c2 = kSpeedOfLight * kSpeedOfLight;
+    if (!(p.mass * c2 < kMaxEnergy) || !(p.inertia * c2 / (p.radius * p.radius) < kMaxEnergy))
+      fail(who + " has mass " + fmt(p.mass) + " kg (moment of inertia " + fmt(p.inertia) +
+           " kg m^2): its energy near light speed would leave the range of doubles; masses must "
+           "be below " +
+           fmt(kMaxEnergy / c2) + " kg");
     if (!finite(s.position) || !finite(s.velocity) || !std::isfinite(s.angle) ||
         !std::isfinite(s.omega))
       fail(who + " has a non-finite position, velocity, angle or omega");

@@ -32,6 +32,15 @@ std::vector<std::string> split_list(const std::string& key, const std::string& t
   return out;
 }
 
+// A comment starts at a '#' or ';' that begins the line or follows a blank: "x = 3  # m" is 3,
+// "out = runs/a#2" keeps its '#'.
+std::size_t comment_start(const std::string& line) {
+  for (std::size_t k = line.find_first_of("#;"); k != std::string::npos;
+       k = line.find_first_of("#;", k + 1))
+    if (k == 0 || line[k - 1] == ' ' || line[k - 1] == '\t') return k;
+  return std::string::npos;
+}
+
 namespace {
 
 std::string format_double(double v) {
@@ -46,7 +55,10 @@ double parse_double(const std::string& key, const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(t.c_str(), &end);
-  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v))
+  // ERANGE also flags an underflow (1e-310, a subnormal, or 1e-400, rounded to 0): a finite value,
+  // left to the setting's range; only an overflow (+-HUGE_VAL) is refused here.
+  if (t.empty() || end != t.c_str() + t.size() || (errno == ERANGE && std::abs(v) > 1.0) ||
+      !std::isfinite(v))
     throw SettingsError(key + " = '" + text + "' is not a finite number");
   return v;
 }
@@ -158,6 +170,10 @@ void SettingsRegistry::add(const std::string& key, std::string* value, const std
                if (!choices.empty() &&
                    std::find(choices.begin(), choices.end(), t) == choices.end())
                  throw SettingsError(key + " = '" + t + "' is not allowed: " + allowed);
+               if (comment_start(t) != std::string::npos)
+                 throw SettingsError(key + " = '" + t +
+                                     "': a '#' or ';' after a blank (or first) starts a comment "
+                                     "in an INI file, so config.ini could not hold this value");
                *value = t;
              },
              [=] { return *value; }, [=] { return nlohmann::json(*value); }});
@@ -202,13 +218,16 @@ void SettingsRegistry::set_assignment(const std::string& assignment) {
 }
 
 void SettingsRegistry::load_ini(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))  // (an ifstream opens a folder and reads nothing)
+    throw SettingsError("config file '" + file.string() + "' is a folder, not a file");
   std::ifstream in(file);
   if (!in) throw SettingsError("cannot read config file '" + file.string() + "'");
   std::string line, section;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    const auto hash = line.find_first_of("#;");
+    const auto hash = comment_start(line);
     const std::string t = trim(hash == std::string::npos ? line : line.substr(0, hash));
     if (t.empty()) continue;
     const std::string where = file.string() + ":" + std::to_string(number) + ": ";

@@ -32,6 +32,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 /// `s` without leading and trailing white space.
 std::string trim(const std::string& s);
 
+/// Where an INI comment starts in `line`: the first '#' or ';' that begins the line or follows a
+/// space or tab; npos if none. (A string setting holding one is refused: config.ini could not
+/// hold it.)
+std::size_t comment_start(const std::string& line);
+
 /// The trimmed entries of the comma list `text`, the value of `key` (named in the errors):
 /// refuses an empty list and an empty entry.
 std::vector<std::string> split_list(const std::string& key, const std::string& text);
@@ -59,7 +64,8 @@ class SettingsRegistry {
   void set(const std::string& key, const std::string& text);
   /// Parse "key=value" (the form of --set).
   void set_assignment(const std::string& assignment);
-  /// Read an INI file: "[section]" headers, "name = value" lines, '#' or ';' comments.
+  /// Read an INI file: "[section]" headers, "name = value" lines, comments from a '#' or ';' that
+  /// begins the line or follows a blank (comment_start). A folder is refused.
   void load_ini(const std::filesystem::path& file);
 
   bool contains(const std::string& key) const;

@@ -100,7 +100,9 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
     d.inv_inertia = 1.0 / p.inertia;
     max_radius_ = std::max(max_radius_, p.radius);
   }
-  if (n == 0) max_radius_ = 1.0;
+  // No disk, no size: cells of 1 m, or for a periodic box one seventh of its shorter side (it
+  // needs 3 cells a side; an empty box was refused as "too small for cells of 2 m").
+  if (n == 0) max_radius_ = periodic_ ? box_.minCoeff() / (7.0 * settings_.cell_factor) : 1.0;
 
   build_grid();
 

@@ -151,7 +151,7 @@ int clog_survival_command(const std::vector<std::string>& args) {
       "for", po::value<double>(), "length of each trial [s] (default: the run's clog_time)")(
       "trials", po::value<int>()->default_value(1), "kick sequences per clogged state")(
       "arches", po::value<std::string>(), "only these arch indices, e.g. 0,3,7 (default: all)")(
-      "seed", po::value<std::uint64_t>(), "base of the kick seeds (default: the run's seed)")(
+      "seed", po::value<std::string>(), "base of the kick seeds (default: the run's seed)")(
       "separate",
       "push overlapping disks apart (and out of walls) before the trial: for the states of a "
       "Box2D run on the edmd engine")(
@@ -195,7 +195,12 @@ int clog_survival_command(const std::vector<std::string>& args) {
     throw SettingsError("--for must be a finite time > 0 s");
   const int trials = vm["trials"].as<int>();
   if (trials < 1) throw SettingsError("--trials must be at least 1");
-  const std::uint64_t base = vm.count("seed") ? vm["seed"].as<std::uint64_t>() : config.run.seed;
+  std::uint64_t base = config.run.seed;
+  if (vm.count("seed")) {  // read as run.seed is (program_options took -2 for 2^64 - 2)
+    SettingsRegistry seed;
+    seed.add("--seed", &base, "base of the kick seeds");
+    seed.set("--seed", vm["seed"].as<std::string>());
+  }
 
   const DiskSet disks = make_disks(es);
   std::vector<ClogState> clogs = read_clogs(dir / "arches.jsonl", disks, false);
@@ -208,6 +213,9 @@ int clog_survival_command(const std::vector<std::string>& args) {
       if (it == clogs.end())
         throw SettingsError("--arches: " + dir.string() + " has no removed arch " +
                             std::to_string(i));
+      if (std::count(want.begin(), want.end(), i) > 1)  // the same trials twice, counted twice
+        throw SettingsError("--arches '" + vm["arches"].as<std::string>() + "' names arch " +
+                            std::to_string(i) + " more than once");
       chosen.push_back(*it);
     }
     clogs = std::move(chosen);

@@ -35,6 +35,16 @@ void Configuration::validate() const {
        << " s: frames must be at least 1e-06 s apart (or 0: no frames)";
     throw SettingsError(os.str());
   }
+  // Box2D's walls act box2d.edge_radius beyond their segments: a skin as wide as the aperture's
+  // half-width closes it (at 0.5 m the run gave Q = 0 with only an overlap warning).
+  if (run.engine == "box2d" && box2d.edge_radius >= experiment.silo.aperture_half_width) {
+    std::ostringstream os;
+    os << "box2d.edge_radius = " << box2d.edge_radius
+       << " m closes the aperture: the walls' skin must be thinner than "
+          "silo.aperture_half_width = "
+       << experiment.silo.aperture_half_width << " m";
+    throw SettingsError(os.str());
+  }
   // Box2D keeps the experiment's clocks on its step grid: a step longer than the kick period
   // would merge kicks (at 1 s, five kicks of a 0.5 s run became one, and it ran 0.9 s).
   if (run.engine == "box2d" && box2d.time_step > experiment.kick_period) {

@@ -29,7 +29,9 @@ double parse_until(const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+  // (ERANGE with a tiny result is an underflow: a finite time, left to the check below)
+  if (text.empty() || end != text.c_str() + text.size() || (errno == ERANGE && std::abs(v) > 1.0) ||
+      !std::isfinite(v))
     throw SettingsError("--until = '" + text + "' is not a finite number of seconds");
   if (!(v > 0.0)) throw SettingsError("--until = " + text + " must be a time > 0 s");
   return v;
@@ -44,7 +46,8 @@ void check_output_file(const std::filesystem::path& out) {
     throw SettingsError("--out '" + out.string() + "' is a folder; give a file name");
   if (!fs::is_directory(parent, ec))
     throw SettingsError("--out '" + out.string() + "' cannot be written: the folder '" +
-                        parent.string() + "' does not exist");
+                        parent.string() + "' " +
+                        (fs::exists(parent, ec) ? "is not a folder" : "does not exist"));
   if (::access(parent.c_str(), W_OK) != 0)
     throw SettingsError("--out '" + out.string() + "' cannot be written: the folder '" +
                         parent.string() + "' is not writable");

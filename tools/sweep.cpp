@@ -24,6 +24,7 @@
 #include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -679,11 +680,14 @@ int sweep_command(const std::vector<std::string>& args) {
     const auto slash = s.find('/');
     char* end = nullptr;
     bool ok = slash != std::string::npos && slash > 0;
-    if (ok) {
-      shard_k = int(std::strtol(s.c_str(), &end, 10));
+    if (ok) {  // (read as long and bounded: int(4294967297) was shard 1)
+      errno = 0;
+      const long k = std::strtol(s.c_str(), &end, 10);
       ok = end == s.c_str() + slash;
-      shard_n = int(std::strtol(s.c_str() + slash + 1, &end, 10));
-      ok = ok && *end == '\0' && slash + 1 < s.size();
+      const long n = std::strtol(s.c_str() + slash + 1, &end, 10);
+      ok = ok && *end == '\0' && slash + 1 < s.size() && errno == 0 && k <= INT_MAX && n <= INT_MAX;
+      shard_k = ok ? int(k) : 0;
+      shard_n = ok ? int(n) : 0;
     }
     if (!ok || shard_n < 1 || shard_k < 1 || shard_k > shard_n)
       throw SettingsError("--shard '" + s + "' is not K/N with 1 <= K <= N (K counts from 1)");

@@ -173,6 +173,33 @@ TEST(BadInput, AFolderThatHoldsARunIsNotOverwritten) {
   fs::remove_all(out);
 }
 
+// chi < 1 with few disks could still round to no original disk (chi = 0.98, 20 disks: Q_tilde = 0
+// for want of any), and chi > 0 to no added one (a pure run reported as mixed).
+TEST(BadInput, MixingRatioThatLeavesASpeciesEmpty) {
+  expect_refused({"--chi", "0.98", "--set", "experiment.n_disks=20"},
+                 "experiment.mixing_ratio = 0.98 with experiment.n_disks = 20 leaves no original "
+                 "disk (N_a = round(chi N) = 20)");
+  expect_refused({"--chi", "0.5", "--set", "experiment.n_disks=1"}, "leaves no original disk");
+  expect_refused({"--chi", "0.02", "--set", "experiment.n_disks=20"},
+                 "experiment.mixing_ratio = 0.02 with experiment.n_disks = 20 gives no added disk");
+}
+
+// A skin as wide as the aperture's half-width closed it: Q = 0, with only an overlap warning.
+TEST(BadInput, Box2DSkinThatClosesTheAperture) {
+  expect_refused({"--engine", "box2d", "--set", "box2d.edge_radius=0.5"},
+                 "box2d.edge_radius = 0.5 m closes the aperture: the walls' skin must be thinner "
+                 "than silo.aperture_half_width = 0.1495 m");
+  expect_refused({"--engine", "box2d", "--set", "box2d.edge_radius=0.1495"}, "closes the aperture");
+}
+
+// A folder given as the config file was read as an empty file: the run went ahead on the defaults.
+TEST(BadInput, AFolderAsTheConfigFile) {
+  const fs::path dir = fs::temp_directory_path() / "clogsim_cli_config_folder";
+  fs::create_directories(dir);
+  expect_refused({dir.string()}, "config file '" + dir.string() + "' is a folder, not a file");
+  fs::remove_all(dir);
+}
+
 TEST(BadInput, NonPositiveDuration) {
   expect_refused({"--duration", "0"}, "run.duration = 0 is outside the allowed range (0, ");
   expect_refused({"--duration", "-5"}, "run.duration = -5 is outside");

@@ -164,6 +164,14 @@ TEST(ClogSurvival, RefusesWhatItCannotSetUp) {
             std::string::npos);
   EXPECT_NE(refusal({dir.string(), "--for", "0", "--out", out}).find("--for must be"),
             std::string::npos);
+  // The same arch twice ran its trials twice and counted them twice.
+  EXPECT_NE(refusal({dir.string(), "--arches", "0,0", "--out", out})
+                .find("--arches '0,0' names arch 0 more than once"),
+            std::string::npos);
+  // A negative seed was taken as 2^64 - 2 (program_options' reading), as run.seed is not.
+  EXPECT_NE(refusal({dir.string(), "--seed", "-2", "--out", out})
+                .find("--seed = '-2' is not a whole number in [0, 2^64)"),
+            std::string::npos);
   // A state from another configuration (a disk of another size).
   const fs::path other = staged_run("bad_radius", 0.0, 1.0, 0.05);
   EXPECT_NE(refusal({other.string(), "--out", out}).find("has radius"), std::string::npos);

@@ -98,6 +98,13 @@ def main():
             (["snapshot", a, "--arch", "1"], "no arch"),
             (["snapshot", a, "--time", "7"], "frames from 0 to 0.4"),
             (["snapshot", c, "--time", "0"], "no trajectory.xyz"),
+            # An output below a file ended in a Python traceback (exit 1).
+            (["snapshot", a, "--time", "0.2", "--out", os.path.join(m, "x.png")],
+             "is not a folder"),
+            (["snapshot", a, "--time", "0.2", "--out", os.path.join(tmp, "no", "x.png")],
+             "does not exist"),
+            (["movie", a, "--out", os.path.join(m, "x.mp4")], "is not a folder"),
+            (["movie", a, "--out", tmp], "is a folder; give a file name"),
         ]:
             r = cmd(*args)
             check(r.returncode == 2 and words in r.stderr,

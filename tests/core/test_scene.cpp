@@ -270,6 +270,12 @@ TEST(SceneRefused, NonPositiveRadiusOrMass) {
   EXPECT_REFUSED(refusal_of(j), "disks[2].mass = 0 must be positive");
   j["disks"][2]["mass"] = -2;
   EXPECT_REFUSED(refusal_of(j), "disks[2].mass = -2 must be positive");
+  // Finite, but its energy at 1 km/s (5e313 J) was not: the output's kinetic energy was null.
+  j["disks"][2]["mass"] = 1e308;
+  EXPECT_REFUSED(refusal_of(j), "disk 2 has mass 1e+308 kg (moment of inertia");
+  EXPECT_REFUSED(refusal_of(j), "its energy near light speed would leave the range of doubles");
+  j["disks"][2]["mass"] = 1e280;
+  EXPECT_EQ(refusal_of(j), "ACCEPTED");
 }
 
 TEST(SceneRefused, OverlappingDisksNameBothAndTheOverlap) {
@@ -580,6 +586,18 @@ TEST(SceneCli, BadInputIsRefused) {
   const std::string periodic = scene_file("clogsim_scene_cli_p.json", periodic_scene()).string();
   EXPECT_REFUSED(cli_refusal({periodic, "--until", "1", "--engine", "box2d"}),
                  "a periodic scene needs --engine edmd");
+  // An empty periodic box was refused as "too small for cells of 2 m" (no disk, no size): it
+  // runs, as an empty scene with walls does.
+  json empty = periodic_scene();
+  empty["disks"] = json::array();
+  EXPECT_EQ(cli_refusal({scene_file("clogsim_scene_cli_e.json", empty).string(), "--until", "1"}),
+            "ACCEPTED");
+  // A tiny time is a number (strtod's ERANGE on underflow was read as "not finite").
+  EXPECT_EQ(cli_refusal({in, "--until", "1e-320"}), "ACCEPTED");
+  // An output below a file: the folder exists, as a file.
+  const std::string file = scene_file("clogsim_scene_cli_f.json", floor_scene()).string();
+  EXPECT_REFUSED(cli_refusal({in, "--until", "1", "--out", file + "/o.json"}),
+                 "cannot be written: the folder '" + file + "' is not a folder");
 }
 
 // Box2D computes in single precision and caps a body's motion per step; it states its time on its

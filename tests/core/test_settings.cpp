@@ -99,6 +99,55 @@ TEST_F(Fixture, ReadsIniFilesAndAssignments) {
   EXPECT_THROW(r.load_ini(path), SettingsError);
 }
 
+// A '#' or ';' starts a comment only at the start of a line or after a blank: "run.out =
+// runs/h#x" was read back as "runs/h", and a second run went to another folder. A string that
+// could not be read back from an INI file is refused.
+TEST(Settings, CommentsStartOnlyAfterABlankAndStringsReadBack) {
+  EXPECT_EQ(comment_start("out = runs/h#x;y"), std::string::npos);
+  EXPECT_EQ(comment_start("x = 3  # m"), 7u);
+  EXPECT_EQ(comment_start("x = 3\t; m"), 6u);
+  EXPECT_EQ(comment_start("# all"), 0u);
+  std::string out = "x";
+  double length = 0.0;
+  SettingsRegistry r;
+  r.add("run.out", &out, "a folder");
+  r.add("run.length", &length, "m", "a length", {0.0, 10.0});
+  const auto path = std::filesystem::temp_directory_path() / "clogsim_settings_hash.ini";
+  std::ofstream(path) << "[run]\nout = runs/h#x;y   # where\nlength = 2.5; m\n";
+  EXPECT_THROW(r.load_ini(path), SettingsError);  // "2.5;" is not a number: ';' after no blank
+  std::ofstream(path) << "[run]\nout = runs/h#x;y   # where\nlength = 2.5 ; m\n";
+  r.load_ini(path);
+  EXPECT_EQ(out, "runs/h#x;y");
+  EXPECT_EQ(length, 2.5);
+  std::ofstream(path) << r.to_ini();
+  out = "x";
+  r.load_ini(path);
+  EXPECT_EQ(out, "runs/h#x;y");
+  for (const char* bad : {"runs/h #x", "runs/h\t;x", "#x"}) {
+    try {
+      r.set("run.out", bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const SettingsError& e) {
+      EXPECT_NE(std::string(e.what()).find("starts a comment"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(out, "runs/h#x;y");
+  // A folder is not a config file (an ifstream opens it and reads nothing).
+  EXPECT_THROW(r.load_ini(std::filesystem::temp_directory_path()), SettingsError);
+  std::filesystem::remove(path);
+}
+
+// strtod flags an underflow with ERANGE: a tiny positive value was called "not a finite number".
+// It is finite, and left to the range check; an overflow is still refused.
+TEST_F(Fixture, ATinyNumberIsANumber) {
+  r.set("box.length", "1e-310");
+  EXPECT_EQ(length, 1e-310);
+  EXPECT_NE(error_of("box.length", "1e-400").find("outside the allowed range"), std::string::npos)
+      << error_of("box.length", "1e-400");  // 0, and the range is open at 0
+  EXPECT_NE(error_of("box.length", "-1e-310").find("outside"), std::string::npos);
+  EXPECT_NE(error_of("box.length", "1e999").find("is not a finite number"), std::string::npos);
+}
+
 TEST_F(Fixture, IniOutputReadsBackToTheSameValues) {
   length = 0.1 + 0.2;  // not exactly representable in short decimal
   count = 4;

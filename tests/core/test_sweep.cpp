@@ -229,6 +229,9 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
   expect_refused(sweep(""), "--shard '0/3' is not K/N with 1 <= K <= N", {"--shard", "0/3"});
   expect_refused(sweep(""), "--shard '4/3' is not K/N", {"--shard", "4/3"});
   expect_refused(sweep(""), "--shard '2' is not K/N", {"--shard", "2"});
+  // Beyond int: int(4294967297) was 1, and this ran as shard 1/2.
+  expect_refused(sweep(""), "--shard '4294967297/4294967298' is not K/N",
+                 {"--shard", "4294967297/4294967298"});
   expect_refused(sweep(""), "--jobs 0 is outside", {"--jobs", "0"});
   expect_refused(sweep(""), "--log-every -1.000000 must be", {"--log-every", "-1"});
   EXPECT_NE(refusal({"/nonexistent/sweep.ini", "--out", "x"}).find("cannot read sweep config"),

@@ -262,6 +262,20 @@ def new_figure(width_px: int, height_px: int, dpi: int = 100) -> Figure:
     return fig
 
 
+def output_problem(path: str):
+    """Why `path` cannot be written as a new file (its folder is missing, is a file, or is not
+    writable; or it is a folder), or None: checked before anything is drawn."""
+    folder = os.path.dirname(path) or "."
+    if os.path.isdir(path):
+        return "is a folder; give a file name"
+    if not os.path.isdir(folder):
+        return f"the folder '{folder}' " + ("is not a folder" if os.path.exists(folder)
+                                            else "does not exist")
+    if not os.access(folder, os.W_OK):
+        return f"the folder '{folder}' is not writable"
+    return None
+
+
 def even(n: float) -> int:
     """n rounded up to an even integer (video encoders want even sizes)."""
     k = int(math.ceil(n))

@@ -127,6 +127,8 @@ def select(args):
 
 
 def render(args) -> str:
+    if problem := draw.output_problem(args.out):
+        raise UserError(f"--out {args.out}: {problem}")
     still = args.out.lower().endswith(".png")
     if still:
         # One frame of the movie as a PNG (lossless, no ffmpeg): the frame at --from.
@@ -161,7 +163,10 @@ def render(args) -> str:
     if still:
         for p, fr in zip(panels, frames):
             p.update(fr[0])
-        fig.savefig(args.out, dpi=fig.dpi)
+        try:
+            fig.savefig(args.out, dpi=fig.dpi)
+        except OSError as e:  # (checked before drawing; this is a race or a full disk)
+            raise UserError(f"--out {args.out}: cannot be written ({e.strerror})") from e
         return f"{args.out}: the frame at t = {frames[0][0].time:g} s, {W}x{H}"
     cmd = [ffmpeg, "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
            "rgba", "-s", f"{W}x{H}", "-r", str(args.fps), "-i", "-", "-c:v", "libx264", "-preset",

@@ -71,6 +71,8 @@ def highlighted(windows, t, ids):
 
 
 def snapshot(args) -> str:
+    if args.out and (problem := draw.output_problem(args.out)):
+        raise UserError(f"--out {args.out}: {problem}")
     run = load_run(args.run, frames=False)
     silo = draw.Silo.from_config(run.config)
     notes = []
@@ -184,7 +186,10 @@ def snapshot(args) -> str:
     ext = os.path.splitext(out)[1].lower()
     if ext not in (".png", ".svg"):
         raise UserError(f"--out {out}: the file name must end in .png or .svg")
-    fig.savefig(out, dpi=150 if ext == ".png" else 100, metadata=cd.NO_DATE[ext[1:]])
+    try:
+        fig.savefig(out, dpi=150 if ext == ".png" else 100, metadata=cd.NO_DATE[ext[1:]])
+    except OSError as e:  # (checked before drawing; this is a race or a full disk)
+        raise UserError(f"--out {out}: cannot be written ({e.strerror})") from e
     for n in notes:
         sys.stderr.write(f"clogsim snapshot: note: {n}\n")
     return out
