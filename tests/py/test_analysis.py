@@ -108,6 +108,28 @@ class SurvivalTest(unittest.TestCase):
             gaps = cd.original_gaps(os.path.join(d, "runs", "box2d_r0.4_chi0.4_0"))
             self.assertEqual([round(g, 12) for g in gaps], [0.5, 1.0, 3.0])
 
+    def test_the_clog_rule_cuts_the_gaps(self):
+        # A clog from 1.0 s cut at 6.0 s (arch removed), again at 11.0 s (no arch found), then an
+        # exit at 11.25 s: gaps 5, 5, 0.25, not one of 10.25 s. A cut at 4.9999999999999964 s
+        # after the exit (round-off of t - t0) reads 5 s; a truncated last record is skipped.
+        with tempfile.TemporaryDirectory() as d:
+            exits = [(0.5, "original"), (1.0, "original"), (11.25, "original"), (11.5, "added")]
+            arches = [{"index": 0, "time": 6.0, "found": True, "disks": [1, 2]},
+                      {"index": 1, "time": 11.0, "found": False}]
+            write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 1, 0, exits=exits, arch_records=arches)
+            folder = os.path.join(d, "runs", "box2d_r0.4_chi0.4_0")
+            with open(os.path.join(folder, "arches.jsonl"), "a") as f:
+                f.write('{"index": 2, "ti')
+            self.assertEqual(list(cd.original_gaps(folder)), [0.5, 5.0, 5.0, 0.25])
+            exits = [(22.443, "original"), (30.0, "original")]
+            write_run(d, "box2d", 0.4, 0, 1, 1, 1, 1, 0, exits=exits,
+                      arch_records=[{"index": 0, "time": 27.442999999999998, "found": True,
+                                     "disks": [0]}])
+            gaps = cd.original_gaps(os.path.join(d, "runs", "box2d_r0.4_chi0_1"))
+            self.assertEqual(gaps[0], 5.0)
+            _, p = cd.survival(gaps)
+            self.assertEqual(list(p), [1.0, 0.5])  # gaps 2.557 and 5 s: P(dt >= 5 s) = 1/2
+
     def test_bootstrap_interval_is_reproducible_and_brackets_the_median(self):
         v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
         a = cd.bootstrap_median_ci(v)

@@ -13,9 +13,15 @@ way r and chi are printed in a name does not matter.
 Definitions used throughout:
 
 * Q_P is the median Q of the pure system (the rows with chi = 0, whatever their r).
-* The gaps of a run are the differences between consecutive exit times of *original* disks
-  (egress.csv, species "original"); the time before the first exit and after the last one are
-  not gaps. Gaps are pooled over realizations by concatenation (never across runs).
+* The gaps of a run are the time lapses between consecutive exits of *original* disks
+  (egress.csv, species "original"), each cut where the 5 s clog rule fired (every record of
+  arches.jsonl, arch found or not): the removal ends the clog, as in the paper, whose survival
+  function "is zero for dt > 5 s" because of it. (Measured from exit to exit, a removed clog read
+  5 s plus the refill, and clogs removed in a row merged into one gap of up to 15 s.) Gaps are
+  rounded to 1 ns, so that a clog cut at 5 s reads 5 s and not 4.9999999999999964 s. The time
+  before the first of these instants and after the last are not gaps. In a mixed system added
+  exits also restart the clog clock, so a gap with added exits in it can exceed 5 s. Gaps are
+  pooled over realizations by concatenation (never across runs).
 * The survival function of gaps g_1..g_n is P(dt >= tau) = #{g_i >= tau} / n.
 * Box-plot whiskers are at the 0.065 % and 99.35 % quantiles (the paper's Fig. 2); quantiles are
   numpy's default (linear interpolation between order statistics).
@@ -110,7 +116,8 @@ class Run:
         return self.chi == 0.0
 
     def gaps(self):
-        """The gaps between consecutive exits of original disks [s] (numpy array)."""
+        """The gaps between consecutive exits of original disks [s], cut where the clog rule
+        fired (original_gaps; numpy array)."""
         if self._gaps is None:
             self._gaps = original_gaps(self.folder) if self.folder else _empty()
         return self._gaps
@@ -234,12 +241,29 @@ def read_egress(folder: str):
     return np.asarray(times, dtype=float), np.asarray(species, dtype=object)
 
 
+def clog_rule_times(folder: str):
+    """The times [s] at which the 5 s clog rule fired in one run: every record of arches.jsonl,
+    whether an arch was found (and removed) or not; a truncated last line is skipped."""
+    import numpy as np
+    path = os.path.join(folder, "arches.jsonl")
+    times = []
+    if os.path.isfile(path):
+        with open(path) as f:
+            for line in f:
+                try:
+                    times.append(float(json.loads(line)["time"]))
+                except (json.JSONDecodeError, KeyError, TypeError, ValueError):
+                    continue
+    return np.asarray(times, dtype=float)
+
+
 def original_gaps(folder: str):
-    """Gaps between consecutive exits of original disks in one run [s]."""
+    """Gaps [s] between consecutive exits of original disks in one run, cut where the clog rule
+    fired (module docstring), rounded to 1 ns."""
     import numpy as np
     t, s = read_egress(folder)
-    t = np.sort(t[s == "original"])
-    return np.diff(t) if t.size >= 2 else np.zeros(0)
+    t = np.sort(np.concatenate([t[s == "original"], clog_rule_times(folder)]))
+    return np.round(np.diff(t), 9) if t.size >= 2 else np.zeros(0)
 
 
 def read_arches(folder: str) -> list:

@@ -211,10 +211,12 @@ def signed_rank(x, y):
     the mid-ranks of |difference| over the positive differences, zero differences dropped
     (Wilcoxon's convention), p exact: every sign pattern of the nonzero differences is
     enumerated, so ties are handled too (up to 20 pairs; more are refused). p is nan when every
-    difference is zero."""
+    difference is zero. The differences are rounded to 1e-9 first: the rates 135/150 - 0 and
+    136/150 - 1/150 differ in their last bits (0.9000000000000004, 0.8999999999999995) and lost
+    their tie."""
     import numpy as np
     from scipy import stats
-    d = np.asarray(y, dtype=float) - np.asarray(x, dtype=float)
+    d = np.round(np.asarray(y, dtype=float) - np.asarray(x, dtype=float), 9)
     d = d[d != 0.0]
     if d.size > 20:
         raise ValueError(f"signed_rank: {d.size} nonzero differences, at most 20 are enumerated")
