@@ -109,26 +109,64 @@ class SurvivalTest(unittest.TestCase):
             self.assertEqual([round(g, 12) for g in gaps], [0.5, 1.0, 3.0])
 
     def test_the_clog_rule_cuts_the_gaps(self):
-        # A clog from 1.0 s cut at 6.0 s (arch removed), again at 11.0 s (no arch found), then an
-        # exit at 11.25 s: gaps 5, 5, 0.25, not one of 10.25 s. A cut at 4.9999999999999964 s
-        # after the exit (round-off of t - t0) reads 5 s; a truncated last record is skipped.
+        # A clog from 1.0 s cut at 6.0 s and again at 11.0 s (whether an arch was found or not),
+        # then an exit at 11.25 s: gaps 5, 5, 0.25, not one of 10.25 s. The added exit at 11.5 s
+        # restarts the clock but does not end a gap.
         with tempfile.TemporaryDirectory() as d:
             exits = [(0.5, "original"), (1.0, "original"), (11.25, "original"), (11.5, "added")]
-            arches = [{"index": 0, "time": 6.0, "found": True, "disks": [1, 2]},
-                      {"index": 1, "time": 11.0, "found": False}]
-            write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 1, 0, exits=exits, arch_records=arches)
+            write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 1, 0, exits=exits)
             folder = os.path.join(d, "runs", "box2d_r0.4_chi0.4_0")
-            with open(os.path.join(folder, "arches.jsonl"), "a") as f:
-                f.write('{"index": 2, "ti')
             self.assertEqual(list(cd.original_gaps(folder)), [0.5, 5.0, 5.0, 0.25])
-            exits = [(22.443, "original"), (30.0, "original")]
-            write_run(d, "box2d", 0.4, 0, 1, 1, 1, 1, 0, exits=exits,
-                      arch_records=[{"index": 0, "time": 27.442999999999998, "found": True,
-                                     "disks": [0]}])
+            # Cut gaps read 5 s exactly (27.443 - 22.443 is 4.999999999999996 in doubles).
+            exits = [(2.0, "original"), (22.443, "original"), (30.0, "original")]
+            write_run(d, "box2d", 0.4, 0, 1, 1, 1, 1, 0, exits=exits)
             gaps = cd.original_gaps(os.path.join(d, "runs", "box2d_r0.4_chi0_1"))
-            self.assertEqual(gaps[0], 5.0)
+            self.assertEqual(list(gaps), [5.0, 5.0, 5.0, 5.0, 0.443, 5.0, 2.557])
             _, p = cd.survival(gaps)
-            self.assertEqual(list(p), [1.0, 0.5])  # gaps 2.557 and 5 s: P(dt >= 5 s) = 1/2
+            self.assertEqual(p[-1], 5 / 7)  # P(dt >= 5 s)
+
+    def test_the_clog_rule_instants_are_those_of_arches_jsonl(self):
+        # Found from egress.csv and experiment.clog_time: the clock restarts at every exit,
+        # either species, and at every firing; an exit at the instant it reads 5 s stops it, and
+        # so does the end of the run. Checked against the records of committed runs of both
+        # engines, pure and mixed.
+        with tempfile.TemporaryDirectory() as d:
+            exits = [(6.0, "added"), (10.0, "original"), (20.5, "original")]
+            write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 1, 0, exits=exits)
+            folder = os.path.join(d, "runs", "box2d_r0.4_chi0.4_0")
+            with open(os.path.join(folder, "summary.json"), "w") as f:
+                json.dump({"duration": 30.5, "complete": True}, f)
+            self.assertEqual(list(cd.clog_rule_times(folder)), [5.0, 15.0, 20.0, 25.5])
+        here = os.path.dirname(os.path.abspath(__file__))
+        paper = os.path.join(here, "..", "..", "validation", "paper")
+        checked = 0
+        for sub in ("crosscheck-headline/runs", "edmd-sweep/mixed/runs"):
+            root = os.path.join(paper, sub)
+            for name in sorted(os.listdir(root)) if os.path.isdir(root) else []:
+                folder = os.path.join(root, name)
+                path = os.path.join(folder, "arches.jsonl")
+                if not os.path.isfile(path):
+                    continue
+                with open(path) as f:
+                    recorded = [json.loads(line)["time"] for line in f if line.strip()]
+                got = cd.clog_rule_times(folder)
+                self.assertEqual(len(got), len(recorded), folder)
+                for a, b in zip(got, recorded):
+                    self.assertAlmostEqual(a, b, delta=1e-9, msg=folder)
+                checked += 1
+        self.assertGreaterEqual(checked, 20)
+
+    def test_a_run_whose_egress_stops_short_has_no_gaps(self):
+        # pure-tc1e-8 realization 1 of the old edmd-sweep: egress.csv ends at 99 s, its summary
+        # counts 688 exits to 150 s; cut gaps from it would fire the clog rule every 5 s to 150 s.
+        with tempfile.TemporaryDirectory() as d:
+            row = write_run(d, "edmd", 0.4, 0, 0, 1, 1, 0, 0)
+            row["exits_original"] = 9  # egress.csv holds 5
+            write_results(d, [row])
+            (run,) = cd.load_sweep(d)
+            self.assertEqual(run.lacking(), ["egress.csv (5 of 9 exits)"])
+            self.assertEqual(run.gaps().size, 0)
+            self.assertIn("egress.csv (5 of 9 exits)", " ".join(cd.lacking_note([run])))
 
     def test_bootstrap_interval_is_reproducible_and_brackets_the_median(self):
         v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]

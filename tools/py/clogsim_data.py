@@ -14,8 +14,9 @@ Definitions used throughout:
 
 * Q_P is the median Q of the pure system (the rows with chi = 0, whatever their r).
 * The gaps of a run are the time lapses between consecutive exits of *original* disks
-  (egress.csv, species "original"), each cut where the 5 s clog rule fired (every record of
-  arches.jsonl, arch found or not): the removal ends the clog, as in the paper, whose survival
+  (egress.csv, species "original"), each cut where the 5 s clog rule fired (clog_rule_times:
+  the instants of the records of arches.jsonl, found from egress.csv and experiment.clog_time,
+  so also for runs whose arches.jsonl was not kept): the removal ends the clog, as in the paper, whose survival
   function "is zero for dt > 5 s" because of it. (Measured from exit to exit, a removed clog read
   5 s plus the refill, and clogs removed in a row merged into one gap of up to 15 s.) Gaps are
   rounded to 1 ns, so that a clog cut at 5 s reads 5 s and not 4.9999999999999964 s. The time
@@ -117,18 +118,32 @@ class Run:
 
     def gaps(self):
         """The gaps between consecutive exits of original disks [s], cut where the clog rule
-        fired (original_gaps; numpy array)."""
+        fired (original_gaps; numpy array); none if egress.csv is missing or holds fewer exits
+        than results.csv counts (the clog rule would be read as firing every 5 s after its end)."""
         if self._gaps is None:
-            self._gaps = original_gaps(self.folder) if self.folder else _empty()
+            whole = self.folder and not any(w.startswith("egress.csv") for w in self.lacking())
+            self._gaps = original_gaps(self.folder) if whole else _empty()
         return self._gaps
+
+    def egress_rows(self) -> int | None:
+        """The exits that egress.csv holds (None without it)."""
+        if not self.folder or not os.path.isfile(os.path.join(self.folder, "egress.csv")):
+            return None
+        return int(read_egress(self.folder)[0].size)
 
     def lacking(self) -> list:
         """What of its data is not there: ["run folder"], or the files of it that are missing
-        (egress.csv: the gaps, arches.jsonl: the arches), [] if all is there."""
+        (egress.csv: the gaps, arches.jsonl: the arches), or "egress.csv (N of M exits)" when it
+        holds fewer exits than results.csv counts; [] if all is there."""
         if not self.folder:
             return ["run folder"]
-        return [f for f in ("egress.csv", "arches.jsonl")
-                if not os.path.isfile(os.path.join(self.folder, f))]
+        out = [f for f in ("egress.csv", "arches.jsonl")
+               if not os.path.isfile(os.path.join(self.folder, f))]
+        counted = (self.exits_original or 0) + (self.exits_added or 0)
+        rows = self.egress_rows()
+        if rows is not None and self.exits_original is not None and rows < counted:
+            out.append(f"egress.csv ({rows} of {counted} exits)")
+        return out
 
     def arches(self) -> list:
         """The removed arches (found ones only), as dicts from arches.jsonl."""
@@ -241,20 +256,40 @@ def read_egress(folder: str):
     return np.asarray(times, dtype=float), np.asarray(species, dtype=object)
 
 
-def clog_rule_times(folder: str):
-    """The times [s] at which the 5 s clog rule fired in one run: every record of arches.jsonl,
-    whether an arch was found (and removed) or not; a truncated last line is skipped."""
-    import numpy as np
-    path = os.path.join(folder, "arches.jsonl")
-    times = []
+def clog_time_of(folder: str) -> float:
+    """experiment.clog_time [s] of a run (its config.ini; the paper's 5 s if it has none)."""
+    section, value = "", 5.0
+    path = os.path.join(folder, "config.ini")
     if os.path.isfile(path):
         with open(path) as f:
             for line in f:
-                try:
-                    times.append(float(json.loads(line)["time"]))
-                except (json.JSONDecodeError, KeyError, TypeError, ValueError):
-                    continue
-    return np.asarray(times, dtype=float)
+                t = line.strip()
+                if t.startswith("["):
+                    section = t.strip("[]").strip()
+                elif section == "experiment" and t.split("=")[0].strip() == "clog_time":
+                    value = float(t.split("=", 1)[1].split()[0])
+    return value
+
+
+def clog_rule_times(folder: str):
+    """The times [s] since the opening at which the clog rule fired in one run, from egress.csv
+    alone: the clock starts at the opening and restarts at every exit (either species) and at
+    every firing, and the rule fires once it reads clog_time (core/experiment.cpp), up to the
+    run's duration (summary.json). The same instants as the records of arches.jsonl (to 1e-9 s;
+    tested), also for runs whose arches.jsonl was not kept."""
+    import numpy as np
+    t, _ = read_egress(folder)
+    clog = clog_time_of(folder)
+    end = float(read_summary(folder).get("duration", t.max() if t.size else 0.0))
+    # An exit at the very instant the clock reads clog_time comes first and stops the firing, and
+    # so does the end of the run (the loop ends before the check): strict, to 1e-9 s.
+    fired, last = [], 0.0
+    for e in list(np.sort(t)) + [end]:
+        while e - (last + clog) > 1e-9:
+            last += clog
+            fired.append(last)
+        last = e
+    return np.asarray(fired, dtype=float)
 
 
 def original_gaps(folder: str):
