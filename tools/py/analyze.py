@@ -8,8 +8,8 @@ Reads DIR/results.csv and the run folders DIR/runs/*/ (egress.csv, arches.jsonl)
               box at the quartiles, line at the median, whiskers at the 0.065 % and 99.35 %
               quantiles, diamonds beyond them; horizontal lines at the pure system's quartiles;
               arrows at the r -> 0 limit Q/Q_P = 1/(1 - chi). (The paper's Fig. 2.)
-  E_survival  P(dt >= tau) of the gaps between consecutive exits of original disks, pooled over
-              realizations: (a) several chi at one r (default 0.4), (b) several r at one chi
+  E_survival  P(dt >= tau) of the gaps between consecutive exits of original disks (cut where
+              the clog rule fired: clogsim_data.py), pooled over realizations: (a) several chi at one r (default 0.4), (b) several r at one chi
               (default 0.4), with the pure system in both. (Fig. 4.)
   E_arches    (a) N_arch, arches removed per run, mean +- standard deviation over realizations,
               vs r; (b) added disks per removed arch vs r (all arches pooled; bars: standard
@@ -440,7 +440,8 @@ class Analysis:
         lines += ["Q = all exits / duration, Q_tilde = exits of original disks / duration; "
                   "Q_P = median Q of the pure system (chi = 0, all its runs, whatever r). "
                   "Quantiles are linear interpolations between order statistics. Gaps are the "
-                  "time differences between consecutive exits of original disks within a run, "
+                  "time lapses between consecutive exits of original disks within a run, cut "
+                  "where the 5 s clog rule fired (the removal ends a clog, as in the paper), "
                   "pooled over realizations; P(dt >= tau) is their empirical survival "
                   "function.", ""]
         for engine in self.engines:

@@ -14,7 +14,8 @@
    configuration (r, chi), for each engine the median Q_tilde with a percentile-bootstrap 95 %
    interval (10000 resamples, numpy default_rng seeded with 20120815), the Mann-Whitney U test
    on the per-realization Q_tilde (two-sided), the two-sample Kolmogorov-Smirnov test on the
-   gaps between consecutive exits of original disks pooled over realizations (two-sided),
+   gaps between consecutive exits of original disks (cut at the clog rule) pooled over
+   realizations (two-sided),
    N_arch side by side, and one verdict:
 
        differ  if the Mann-Whitney p < 0.01, or the two bootstrap intervals do not overlap, or
@@ -428,7 +429,8 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
         f"samples enumerated, ties as mid-ranks) up to {MW_EXACT_MAX_SPLITS} splits, beyond "
         "that the normal approximation with tie and continuity corrections.",
         "* Two-sample Kolmogorov-Smirnov test (scipy.stats.ks_2samp, two-sided) on the gaps "
-        "between consecutive exits of original disks, pooled over realizations. The gaps of "
+        "between consecutive exits of original disks (cut where the 5 s clog rule fired), "
+        "pooled over realizations. The gaps of "
         "one run are correlated (clogs come in bursts), so this p-value is optimistic.",
         f"* Verdict **differ** if the Mann-Whitney p < {ALPHA_MW:g}, or the two 95 % "
         f"intervals do not overlap, or the Kolmogorov-Smirnov p < {ALPHA_KS:g}; **agree** "

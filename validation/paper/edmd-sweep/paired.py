@@ -79,8 +79,11 @@ def rest_row(name, ref, other):
     if not common:
         return f"| {name} | 0 | - | - | - | - | - | - |"
     na, nb = [r.arches_removed for r in a], [r.arches_removed for r in b]
-    ga = np.concatenate([r.gaps() for r in a])
-    gb = np.concatenate([r.gaps() for r in b])
+    # the gaps of the pairs in which both runs have them (a run whose egress.csv stops short has
+    # none, and its partner's are left out with it)
+    both = [(x, y) for x, y in zip(a, b) if x.gaps().size and y.gaps().size]
+    ga = np.concatenate([x.gaps() for x, _ in both]) if both else np.zeros(0)
+    gb = np.concatenate([y.gaps() for _, y in both]) if both else np.zeros(0)
     ks = stats.ks_2samp(ga, gb).pvalue if ga.size and gb.size else float("nan")
     ratios = [y.events / x.events for x, y in zip(a, b) if x.events and y.events]
     cost = (f"{st.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f})" if ratios else "-")
