@@ -253,9 +253,10 @@ class AnalyzeTest(unittest.TestCase):
         res = run_tool(ANALYZE, self.dir)
         self.assertEqual(res.returncode, 0, res.stderr)
         with open(os.path.join(self.dir, "report.md")) as f:
-            self.assertIn("**1 run(s) lack data** under runs/ (what is missing is left out of "
-                          "the gaps and arches; flow rates come from results.csv): box2d r=1 "
-                          "chi=0.4 #1: run folder", f.read())
+            self.assertIn("**1 run(s) lack data** under runs/ (left out: the gaps of a run "
+                          "without egress.csv or with fewer exits in it than counted, the arches "
+                          "of one without arches.jsonl; flow rates come from results.csv): "
+                          "box2d r=1 chi=0.4 #1: run folder", f.read())
         # A folder without its arches (or its exits) used to count as one without any.
         os.remove(os.path.join(self.dir, "runs", "box2d_r0.4_chi0.4_2", "arches.jsonl"))
         os.remove(os.path.join(self.dir, "runs", "box2d_r1_chi0_0", "egress.csv"))

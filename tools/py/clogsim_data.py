@@ -234,9 +234,9 @@ def lacking_note(runs) -> list:
         return []
     listed = "; ".join(f"{x.engine} r={x.r:g} chi={x.chi:g} #{x.realization}: "
                        f"{', '.join(what)}" for x, what in short[:10])
-    return [f"**{len(short)} run(s) lack data** under runs/ (what is missing is left out: no "
-            "egress.csv, or one short of the exits counted, the gaps; no arches.jsonl, the "
-            "arches; flow rates come from results.csv): " + listed
+    return [f"**{len(short)} run(s) lack data** under runs/ (left out: the gaps of a run without "
+            "egress.csv or with fewer exits in it than counted, the arches of one without "
+            "arches.jsonl; flow rates come from results.csv): " + listed
             + (" ..." if len(short) > 10 else ""), ""]
 
 
