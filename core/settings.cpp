@@ -225,6 +225,7 @@ void SettingsRegistry::load_ini(const std::filesystem::path& file) {
   if (!in) throw SettingsError("cannot read config file '" + file.string() + "'");
   std::string line, section;
   int number = 0;
+  std::map<std::string, int> seen;  // key -> line: a key set twice in one file is a slip
   while (std::getline(in, line)) {
     ++number;
     const auto hash = comment_start(line);
@@ -240,8 +241,12 @@ void SettingsRegistry::load_ini(const std::filesystem::path& file) {
     if (eq == std::string::npos)
       throw SettingsError(where + "expected 'name = value', got '" + t + "'");
     const std::string name = trim(t.substr(0, eq));
+    const std::string key = section.empty() ? name : section + "." + name;
+    if (const auto [at, fresh] = seen.emplace(key, number); !fresh)
+      throw SettingsError(where + "'" + key + "' is set twice in this file (line " +
+                          std::to_string(at->second) + " and here): keep one");
     try {
-      set(section.empty() ? name : section + "." + name, t.substr(eq + 1));
+      set(key, t.substr(eq + 1));
     } catch (const SettingsError& err) {
       throw SettingsError(where + err.what());
     }

@@ -171,7 +171,7 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
   std::string line, section;
   bool has_sweep = false;
   for (int number = 1; std::getline(in, line); ++number) {
-    const auto hash = line.find_first_of("#;");
+    const auto hash = comment_start(line);
     const std::string t = trim(hash == std::string::npos ? line : line.substr(0, hash));
     if (t.empty()) continue;
     if (t.front() == '[' && t.back() == ']') {

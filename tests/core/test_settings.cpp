@@ -95,6 +95,20 @@ TEST_F(Fixture, ReadsIniFilesAndAssignments) {
     EXPECT_NE(std::string(e.what()).find(":2: unknown setting 'box.width'"), std::string::npos)
         << e.what();
   }
+  // The same key twice in one file (the later silently won).
+  {
+    std::ofstream f(path);
+    f << "[box]\ncount = 2\nlength = 1\n[box]\ncount = 4\n";
+  }
+  try {
+    r.load_ini(path);
+    FAIL() << "a key set twice was accepted";
+  } catch (const SettingsError& e) {
+    EXPECT_NE(std::string(e.what()).find(":5: 'box.count' is set twice in this file (line 2 and "
+                                         "here)"),
+              std::string::npos)
+        << e.what();
+  }
   std::filesystem::remove(path);
   EXPECT_THROW(r.load_ini(path), SettingsError);
 }
