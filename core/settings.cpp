@@ -174,6 +174,10 @@ void SettingsRegistry::add(const std::string& key, std::string* value, const std
                  throw SettingsError(key + " = '" + t +
                                      "': a '#' or ';' after a blank (or first) starts a comment "
                                      "in an INI file, so config.ini could not hold this value");
+               if (t.find_first_of("\n\r") != std::string::npos)
+                 throw SettingsError(key +
+                                     " holds a line break: config.ini could not hold it "
+                                     "(it would end the line there)");
                *value = t;
              },
              [=] { return *value; }, [=] { return nlohmann::json(*value); }});

@@ -35,15 +35,24 @@ void Configuration::validate() const {
        << " s: frames must be at least 1e-06 s apart (or 0: no frames)";
     throw SettingsError(os.str());
   }
-  // Box2D's walls act box2d.edge_radius beyond their segments: a skin as wide as the aperture's
-  // half-width closes it (at 0.5 m the run gave Q = 0 with only an overlap warning).
-  if (run.engine == "box2d" && box2d.edge_radius >= experiment.silo.aperture_half_width) {
-    std::ostringstream os;
-    os << "box2d.edge_radius = " << box2d.edge_radius
-       << " m closes the aperture: the walls' skin must be thinner than "
-          "silo.aperture_half_width = "
-       << experiment.silo.aperture_half_width << " m";
-    throw SettingsError(os.str());
+  // No disk could pass an aperture narrower than the smallest disk, the walls' skin included
+  // (Box2D's act box2d.edge_radius beyond their segments): Q = 0, and at edge_radius = 0.09 m not
+  // a word (0.5 m gave only an overlap warning).
+  {
+    const ExperimentSettings& e = experiment;
+    const double smallest =
+        e.mixing_ratio > 0.0 ? e.size_ratio * e.original_radius : e.original_radius;
+    const double skin = wall_skin_of(*this);
+    const double clear = 2.0 * (e.silo.aperture_half_width - skin);
+    if (clear <= 2.0 * smallest) {
+      std::ostringstream os;
+      os << "the aperture lets no disk through: 2 x (silo.aperture_half_width = "
+         << e.silo.aperture_half_width << " m";
+      if (skin > 0.0) os << " - box2d.edge_radius = " << skin << " m";
+      os << ") = " << clear << " m is not wider than the smallest disk's diameter, "
+         << 2.0 * smallest << " m";
+      throw SettingsError(os.str());
+    }
   }
   // Box2D keeps the experiment's clocks on its step grid: a step longer than the kick period
   // would merge kicks (at 1 s, five kicks of a 0.5 s run became one, and it ran 0.9 s).

@@ -685,7 +685,8 @@ int sweep_command(const std::vector<std::string>& args) {
       const long k = std::strtol(s.c_str(), &end, 10);
       ok = end == s.c_str() + slash;
       const long n = std::strtol(s.c_str() + slash + 1, &end, 10);
-      ok = ok && *end == '\0' && slash + 1 < s.size() && errno == 0 && k <= INT_MAX && n <= INT_MAX;
+      ok = ok && *end == '\0' && slash + 1 < s.size() && errno == 0 && k >= 1 && n >= 1 &&
+           k <= INT_MAX && n <= INT_MAX;  // (int(-4294967295) was 1 too)
       shard_k = ok ? int(k) : 0;
       shard_n = ok ? int(n) : 0;
     }
@@ -697,6 +698,13 @@ int sweep_command(const std::vector<std::string>& args) {
     throw SettingsError("--log-every " + std::to_string(log_every) +
                         " must be a finite number of seconds >= 0");
   const fs::path config = vm["config"].as<std::string>(), dir = vm["out"].as<std::string>();
+  // Each realization's config.ini names its folder, DIR/runs/<name>: a folder it could not hold
+  // would fail every realization, and only once the sweep had started.
+  if (comment_start(dir.string()) != std::string::npos ||
+      dir.string().find_first_of("\n\r") != std::string::npos)
+    throw SettingsError("--out '" + dir.string() +
+                        "': a '#' or ';' after a blank, or a line break, cannot be written in "
+                        "the realizations' config.ini (run.out); choose another folder name");
   const int world = mpi_world_size_from_env();
   if (vm.count("mpi") || world > 1) {
 #ifdef CLOGSIM_WITH_MPI

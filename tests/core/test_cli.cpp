@@ -184,12 +184,23 @@ TEST(BadInput, MixingRatioThatLeavesASpeciesEmpty) {
                  "experiment.mixing_ratio = 0.02 with experiment.n_disks = 20 gives no added disk");
 }
 
-// A skin as wide as the aperture's half-width closed it: Q = 0, with only an overlap warning.
-TEST(BadInput, Box2DSkinThatClosesTheAperture) {
+// An aperture no disk can pass, the walls' skin included, ran to Q = 0: a Box2D skin of 0.5 m
+// (only an overlap warning), of 0.09 m (not a word: 2 x (0.1495 - 0.09) = 0.119 m < 0.13 m), or no
+// skin and a half-width of 0.05 m on either engine.
+TEST(BadInput, AnApertureNoDiskCanPass) {
   expect_refused({"--engine", "box2d", "--set", "box2d.edge_radius=0.5"},
-                 "box2d.edge_radius = 0.5 m closes the aperture: the walls' skin must be thinner "
-                 "than silo.aperture_half_width = 0.1495 m");
-  expect_refused({"--engine", "box2d", "--set", "box2d.edge_radius=0.1495"}, "closes the aperture");
+                 "the aperture lets no disk through: 2 x (silo.aperture_half_width = 0.1495 m - "
+                 "box2d.edge_radius = 0.5 m)");
+  expect_refused({"--engine", "box2d", "--chi", "0", "--set", "box2d.edge_radius=0.09"},
+                 "is not wider than the smallest disk's diameter, 0.13 m");
+  expect_refused({"--chi", "0", "--set", "silo.aperture_half_width=0.05"},
+                 "2 x (silo.aperture_half_width = 0.05 m) = 0.1 m is not wider than the smallest "
+                 "disk's diameter, 0.13 m");
+  // The small disks (r = 0.4: 0.052 m) pass where the large would not: accepted.
+  EXPECT_EQ(refusal({"--set", "silo.aperture_half_width=0.05", "--set", "experiment.n_disks=10",
+                     "--set", "experiment.settle_time=0.1", "--duration", "0.1"},
+                    "narrow_aperture"),
+            "ACCEPTED");
 }
 
 // A folder given as the config file was read as an empty file: the run went ahead on the defaults.

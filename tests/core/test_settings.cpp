@@ -137,6 +137,12 @@ TEST(Settings, CommentsStartOnlyAfterABlankAndStringsReadBack) {
   out = "x";
   r.load_ini(path);
   EXPECT_EQ(out, "runs/h#x;y");
+  try {  // a line break would end the line, and what follows would be read as a setting
+    r.set("run.out", "nl\nlength = 1");
+    ADD_FAILURE() << "accepted a line break";
+  } catch (const SettingsError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds a line break"), std::string::npos) << e.what();
+  }
   for (const char* bad : {"runs/h #x", "runs/h\t;x", "#x"}) {
     try {
       r.set("run.out", bad);

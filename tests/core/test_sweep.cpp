@@ -232,6 +232,17 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
   // Beyond int: int(4294967297) was 1, and this ran as shard 1/2.
   expect_refused(sweep(""), "--shard '4294967297/4294967298' is not K/N",
                  {"--shard", "4294967297/4294967298"});
+  expect_refused(sweep(""), "--shard '-4294967295/2' is not K/N", {"--shard", "-4294967295/2"});
+  expect_refused(sweep(""), "--shard '1/-4294967294' is not K/N", {"--shard", "1/-4294967294"});
+  // A folder config.ini cannot name (run.out = DIR/runs/<name>) failed every realization, after
+  // the sweep had started.
+  {
+    const fs::path dir = scratch("hash");
+    const std::string e =
+        refusal({write(dir / "ok.ini", sweep("engines = box2d\n")), "--out", dir / "sw #1"});
+    EXPECT_NE(e.find("cannot be written in the realizations' config.ini"), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(dir / "sw #1")) << "the refused sweep made its folder";
+  }
   expect_refused(sweep(""), "--jobs 0 is outside", {"--jobs", "0"});
   expect_refused(sweep(""), "--log-every -1.000000 must be", {"--log-every", "-1"});
   EXPECT_NE(refusal({"/nonexistent/sweep.ini", "--out", "x"}).find("cannot read sweep config"),

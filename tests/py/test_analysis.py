@@ -140,7 +140,7 @@ class SurvivalTest(unittest.TestCase):
         here = os.path.dirname(os.path.abspath(__file__))
         paper = os.path.join(here, "..", "..", "validation", "paper")
         checked = 0
-        for sub in ("crosscheck-headline/runs", "edmd-sweep/mixed/runs"):
+        for sub in ("crosscheck-headline/runs", "edmd-sweep/mixed/runs", "edmd-sweep/pure/runs"):
             root = os.path.join(paper, sub)
             for name in sorted(os.listdir(root)) if os.path.isdir(root) else []:
                 folder = os.path.join(root, name)
@@ -154,7 +154,7 @@ class SurvivalTest(unittest.TestCase):
                 for a, b in zip(got, recorded):
                     self.assertAlmostEqual(a, b, delta=1e-9, msg=folder)
                 checked += 1
-        self.assertGreaterEqual(checked, 20)
+        self.assertGreaterEqual(checked, 30)  # 20 Box2D, 6 mixed and 7 pure EDMD runs
 
     def test_a_run_whose_egress_stops_short_has_no_gaps(self):
         # pure-tc1e-8 realization 1 of the old edmd-sweep: egress.csv ends at 99 s, its summary
