@@ -17,6 +17,7 @@ clogsim_test(test_trajectory test_trajectory.cpp LIBS clogsim_cli)
 # the refusals (exit 2). Exits 77 (skipped) when ffmpeg/ffprobe or matplotlib are missing.
 add_test(NAME draw_commands
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_draw_commands.py $<TARGET_FILE:clogsim>)
-set_tests_properties(draw_commands PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(draw_commands PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300
+                                               ENVIRONMENT "TMPDIR=${CLOGSIM_TEST_TMP}")
 clogsim_test(test_experiment_resume test_experiment_resume.cpp)
 clogsim_test(test_run_resume test_run_resume.cpp LIBS clogsim_cli)
