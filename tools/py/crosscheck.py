@@ -515,7 +515,7 @@ def parse_args(argv):
         description="Runs the same sweep on both engines (`clogsim sweep`, resumable) and "
                     "writes OUT/crosscheck.md: median Q_tilde with bootstrap 95 % intervals, "
                     "Mann-Whitney U on Q_tilde, Kolmogorov-Smirnov on the gaps between exits "
-                    "of original disks, N_arch, a verdict per configuration (differ if MW p < "
+                    "of original disks (cut where the 5 s clog rule fired), N_arch, a verdict per configuration (differ if MW p < "
                     "0.01, or the intervals do not overlap, or KS p < 0.01), overlaid survival "
                     "functions, and the paper's headline numbers.",
         epilog="Example: clogsim crosscheck --r 0.4,1 --chi 0,0.4 --realizations 10 "
