@@ -100,7 +100,7 @@ void ExperimentSettings::validate() const {
   // The container must lie within the engines' reach of the origin, kReachInSmallestRadii
   // smallest radii (validate_scene, which would refuse it later with a scene's message): that
   // bounds r from below.
-  const double smallest = mixing_ratio > 0.0 ? size_ratio * original_radius : original_radius;
+  const double smallest = smallest_radius();
   const double extent = std::max(silo.total_height, 0.5 * silo.width);
   if (kReachInSmallestRadii * smallest < extent) {
     os << "experiment.size_ratio = " << size_ratio << ": disks of radius " << smallest

@@ -1,8 +1,8 @@
-// The settings of the paper's experiment (README, "The experiment (core/)"), engine-neutral: the silo, the two
-// species, the contact material, the kicks, the clog rule, the deposit and the re-injection.
-// Every field has its unit and default here; describe() registers them as "experiment.*",
-// "material.*", "silo.*"; validate() checks what single ranges cannot (an aperture wider than
-// the silo, disks that cannot fit).
+// The settings of the paper's experiment (README, "The experiment (core/)"), engine-neutral: the
+// silo, the two species, the contact material, the kicks, the clog rule, the deposit and the
+// re-injection. Every field has its unit and default here; describe() registers them as
+// "experiment.*", "material.*", "silo.*"; validate() checks what single ranges cannot (an aperture
+// wider than the silo, disks that cannot fit).
 #pragma once
 
 #include <string>
@@ -63,6 +63,8 @@ struct ExperimentSettings {
   int n_added() const;
   int n_original() const { return n_disks - n_added(); }
   double added_radius() const { return size_ratio * original_radius; }
+  /// The radius of the smallest disk in the silo (the added one's if there are any).
+  double smallest_radius() const { return mixing_ratio > 0.0 ? added_radius() : original_radius; }
 };
 
 }  // namespace clogsim

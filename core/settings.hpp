@@ -37,6 +37,10 @@ std::string trim(const std::string& s);
 /// hold it.)
 std::size_t comment_start(const std::string& line);
 
+/// Why an INI file could not hold `value` as a setting's value ("" if it can): a comment start
+/// in it (comment_start), or a line break.
+std::string ini_cannot_hold(const std::string& value);
+
 /// The trimmed entries of the comma list `text`, the value of `key` (named in the errors):
 /// refuses an empty list and an empty entry.
 std::vector<std::string> split_list(const std::string& key, const std::string& text);

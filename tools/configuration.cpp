@@ -40,8 +40,7 @@ void Configuration::validate() const {
   // a word (0.5 m gave only an overlap warning).
   {
     const ExperimentSettings& e = experiment;
-    const double smallest =
-        e.mixing_ratio > 0.0 ? e.size_ratio * e.original_radius : e.original_radius;
+    const double smallest = e.smallest_radius();
     const double skin = wall_skin_of(*this);
     const double clear = 2.0 * (e.silo.aperture_half_width - skin);
     if (clear <= 2.0 * smallest) {
