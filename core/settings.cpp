@@ -41,6 +41,14 @@ std::size_t comment_start(const std::string& line) {
   return std::string::npos;
 }
 
+std::string ini_cannot_hold(const std::string& value) {
+  if (comment_start(value) != std::string::npos)
+    return "a '#' or ';' after a blank (or first) starts a comment in an INI file";
+  if (value.find_first_of("\n\r") != std::string::npos)
+    return "a line break would end the line in an INI file";
+  return "";
+}
+
 namespace {
 
 std::string format_double(double v) {
@@ -170,14 +178,9 @@ void SettingsRegistry::add(const std::string& key, std::string* value, const std
                if (!choices.empty() &&
                    std::find(choices.begin(), choices.end(), t) == choices.end())
                  throw SettingsError(key + " = '" + t + "' is not allowed: " + allowed);
-               if (comment_start(t) != std::string::npos)
-                 throw SettingsError(key + " = '" + t +
-                                     "': a '#' or ';' after a blank (or first) starts a comment "
-                                     "in an INI file, so config.ini could not hold this value");
-               if (t.find_first_of("\n\r") != std::string::npos)
-                 throw SettingsError(key +
-                                     " holds a line break: config.ini could not hold it "
-                                     "(it would end the line there)");
+               if (const std::string why = ini_cannot_hold(t); !why.empty())
+                 throw SettingsError(key + " = '" + t + "': " + why +
+                                     ", so config.ini could not hold this value");
                *value = t;
              },
              [=] { return *value; }, [=] { return nlohmann::json(*value); }});

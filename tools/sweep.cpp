@@ -700,11 +700,10 @@ int sweep_command(const std::vector<std::string>& args) {
   const fs::path config = vm["config"].as<std::string>(), dir = vm["out"].as<std::string>();
   // Each realization's config.ini names its folder, DIR/runs/<name>: a folder it could not hold
   // would fail every realization, and only once the sweep had started.
-  if (comment_start(dir.string()) != std::string::npos ||
-      dir.string().find_first_of("\n\r") != std::string::npos)
-    throw SettingsError("--out '" + dir.string() +
-                        "': a '#' or ';' after a blank, or a line break, cannot be written in "
-                        "the realizations' config.ini (run.out); choose another folder name");
+  if (const std::string why = ini_cannot_hold(dir.string()); !why.empty())
+    throw SettingsError("--out '" + dir.string() + "': " + why +
+                        ", so it cannot be written in the realizations' config.ini (run.out); "
+                        "choose another folder name");
   const int world = mpi_world_size_from_env();
   if (vm.count("mpi") || world > 1) {
 #ifdef CLOGSIM_WITH_MPI

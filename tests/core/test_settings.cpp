@@ -141,7 +141,8 @@ TEST(Settings, CommentsStartOnlyAfterABlankAndStringsReadBack) {
     r.set("run.out", "nl\nlength = 1");
     ADD_FAILURE() << "accepted a line break";
   } catch (const SettingsError& e) {
-    EXPECT_NE(std::string(e.what()).find("holds a line break"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a line break would end the line"), std::string::npos)
+        << e.what();
   }
   for (const char* bad : {"runs/h #x", "runs/h\t;x", "#x"}) {
     try {
