@@ -259,17 +259,10 @@ def read_egress(folder: str):
 
 def clog_time_of(folder: str) -> float:
     """experiment.clog_time [s] of a run (its config.ini; the paper's 5 s if it has none)."""
-    section, value = "", 5.0
+    from trajectory import read_ini
     path = os.path.join(folder, "config.ini")
-    if os.path.isfile(path):
-        with open(path) as f:
-            for line in f:
-                t = line.strip()
-                if t.startswith("["):
-                    section = t.strip("[]").strip()
-                elif section == "experiment" and t.split("=")[0].strip() == "clog_time":
-                    value = float(t.split("=", 1)[1].split()[0])
-    return value
+    config = read_ini(path) if os.path.isfile(path) else {}
+    return float(config.get("experiment.clog_time", 5.0))
 
 
 def clog_rule_times(folder: str):
