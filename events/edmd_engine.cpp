@@ -36,17 +36,23 @@
 //    the contacts admit forces inside the Coulomb cones that balance the weight with zero torque:
 //    one contact whose normal is within support_angle of the vertical, or a pair with
 //    N1 n1 + N2 n2 + T (t1 - t2) = m g_up (zero torque makes the two tangential forces opposite)
-//    and N_i >= |T| / mu for some T (a closed-form interval intersection, in supported()). The
-//    test ignores loads from above. An awake disk hitting a sleeper with normal speed below
-//    wake_speed sees an immovable body (inv_mass = inv_inertia = 0); above it the sleeper wakes
-//    and the collision is ordinary. When a disk wakes or is moved by place_disk, every sleeper
-//    touching it that is no longer statically supported by walls, corners and the other sleepers
-//    wakes, and so on (the wake cascade: what rested on it wakes, what it rested on sleeps on, so
-//    a sleeper is always supported by immovable things); a removed wall wakes every sleeper
-//    touching it, with its cascade. Kicks wake their disks (and the cascade). (Measured on the
-//    250-disk deposit, seed 1: waking every touching sleeper instead woke most of the pile at
-//    every impact of a late faller, and the deposit was not asleep after 2 s; with the support
-//    test it is asleep (but for 2 disks) at 1.35 s, after 6.4e7 events.)
+//    and N_i >= |T| / mu for some T (a closed-form interval intersection, in supported()). A pair
+//    whose friction cones hold opposite directions (normals at least pi - 2 atan mu apart) can
+//    balance any weight by a squeeze, even a disk hanging between two contacts above its centre;
+//    between two immovable bodies, edmd.wedge_friction = false asks it to hold the disk without
+//    friction (N1 n1 + N2 n2 = m g_up, N_i >= 0: the disk cannot move down without pressing into
+//    one of the two); the default, true, keeps the frictional test (the sweeps' engine). The test
+//    ignores loads from above, and a group's members are tested one by one (each may lean on
+//    another with forces of its own choosing). An awake disk hitting a
+//    sleeper with normal speed below wake_speed sees an immovable body (inv_mass = inv_inertia =
+//    0); above it the sleeper wakes and the collision is ordinary. When a disk wakes or is moved by
+//    place_disk, every sleeper touching it that is no longer statically supported by walls, corners
+//    and the other sleepers wakes, and so on (the wake cascade: what rested on it wakes, what it
+//    rested on sleeps on, so a sleeper is always supported by immovable things); a removed wall
+//    wakes every sleeper touching it, with its cascade. Kicks wake their disks (and the cascade).
+//    (Measured on the 250-disk deposit, seed 1: waking every touching sleeper instead woke most of
+//    the pile at every impact of a late faller, and the deposit was not asleep after 2 s; with the
+//    support test it is asleep (but for 2 disks) at 1.35 s, after 6.4e7 events.)
 //  * TC MODEL (edmd.tc; Luding & McNamara 1998): a collision between two AWAKE disks is elastic
 //    (e = 1, friction kept) if either collided less than tc ago. It stops the finite-time collapse
 //    of awake clusters (simultaneous multi-contact impacts). Not against immovable bodies: there
@@ -79,13 +85,13 @@
 //    would otherwise halve its speed forever), or the disk stops against an immovable body and hops
 //    off it vertically by the lift if gravity pushes it in (it may also sleep); still jammed after
 //    twice the limit, it is locked in its cage and falls asleep without the support test
-//    ("forced_sleeps"; needs sleeping on). Counted as "jams": ~20 per kick in the 250-disk test.
-//    Its cage may hold awake disks, which can move away: a forced sleeper that the support test
-//    (walls, corners, sleepers) would not hold is counted ("forced_sleeps_unsupported"); it stays
-//    where it is until something wakes it (a kick, an impact above wake_speed, a wake cascade).
-//    How long such disks stay frozen is counted too: "forced_sleeps_unsupported_seconds" (disk-
-//    seconds), "_longest", "_until_kick" (woken by a kick) and "_at_kick" (of those, still not
-//    held by walls, corners and sleepers at the kick).
+//    ("forced_sleeps"; needs sleeping on and gravity). Counted as "jams": ~20 per kick in the
+//    250-disk test. Its cage may hold awake disks, which can move away: a forced sleeper that the
+//    support test (walls, corners, sleepers) would not hold is counted
+//    ("forced_sleeps_unsupported"); it stays where it is until something wakes it (a kick, an
+//    impact above wake_speed, a wake cascade). How long such disks stay frozen is counted too:
+//    "forced_sleeps_unsupported_seconds" (disk-seconds), "_longest", "_until_kick" (woken by a
+//    kick) and "_at_kick" (of those, still not held by walls, corners and sleepers at the kick).
 //  * STALL GUARD (edmd.stall_events, edmd.stall_time): more than stall_events events while time
 //    advances by less than stall_time throws std::runtime_error naming the last events.
 // Without gravity nothing sleeps (nothing needs support).

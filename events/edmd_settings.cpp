@@ -28,6 +28,10 @@ void EdmdSettings::describe(SettingsRegistry& r) {
   r.add("edmd.support_angle", &support_angle, "rad",
         "a single contact supports a disk if its normal is within this angle of the vertical",
         {0.0, 1.0, false, false});
+  r.add("edmd.wedge_friction", &wedge_friction,
+        "a disk wedged between two immovable contacts with opposite friction cones counts as "
+        "supported by friction (any squeeze; true) or only if it cannot move down without pressing "
+        "into one of them (false)");
   r.add("edmd.tc", &tc, "s",
         "TC model: a collision is elastic if either disk collided less than tc ago (0: off)",
         {0.0, kInf, false, true});

@@ -42,6 +42,14 @@ struct EdmdSettings {
   /// [rad] A single contact supports a disk if its normal is within this angle of the vertical.
   double support_angle = 1e-4;
 
+  /// A pair of immovable contacts (walls, corners, sleepers) whose friction cones hold opposite
+  /// directions (normals at least pi - 2 atan mu apart) can balance any weight by a squeeze.
+  /// true: such a wedge supports whenever forces inside the cones balance the weight (so a disk
+  /// hanging between two contacts above its centre passes); false: it supports only as it would
+  /// without friction (the disk cannot move down without pressing into one of the two). Pairs
+  /// with a member of the sleep group keep the frictional test either way.
+  bool wedge_friction = true;
+
   /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
   /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked
   /// packing (gap / speed ~ 1e-9 m / 1e-3 m/s), or the packing cannot cool.

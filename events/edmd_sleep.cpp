@@ -28,7 +28,8 @@ void EdmdEngine::fall_asleep(int i) {
 // locked in its cage at this instant: it falls asleep without the support test.
 void EdmdEngine::force_sleep(int i) {
   Disk& d = disks_[i];
-  if (d.asleep || settings_.sleep_speed <= 0.0) return;
+  // Without gravity nothing sleeps: a jammed disk has stopped (the plastic jam) and stays awake.
+  if (d.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
   ++forced_sleeps_;
   ++stamp_;  // no sleep group: the support of walls, corners and sleepers only
   if (!supported(i)) {
@@ -120,28 +121,43 @@ void EdmdEngine::try_sleep(int i) {
 // members of the current sleep group (mark_ == stamp_). Contact normals point from the contact to
 // the centre; forces are scaled by m |g|, so the weight to balance is up = -g / |g|.
 bool EdmdEngine::supported(int i) const {
+  if (gravity_.squaredNorm() == 0.0) return false;  // no weight: nothing to support
   const Disk& d = disks_[i];
   const Vec2 p = position_at(d, time_);
   boost::container::small_vector<Vec2, 16> normals;  // no allocation for up to 16 contacts
+  boost::container::small_vector<bool, 16> fixed;    // the contact is immovable (not a member)
   for (int w : cells_[d.cell].walls) {
     if (!wall_live_[w]) continue;
     const Vec2 dr = p - closest_point(walls_[w].segment, p);
     const double dist = dr.norm();
-    if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius)
+    if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius) {
       normals.push_back(dr / dist);
+      fixed.push_back(true);
+    }
   }
   for_neighbour_disks(d.cell, [&](int j) {
     if (j == i || !(disks_[j].asleep || mark_[j] == stamp_)) return;
     const Disk& o = disks_[j];
     const Vec2 dr = min_image(p - position_at(o, time_));
     const double dist = dr.norm();
-    if (dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius))
+    if (dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius)) {
       normals.push_back(dr / dist);
+      fixed.push_back(o.asleep);
+    }
   });
   const Vec2 up = -gravity_.normalized();
   for (const Vec2& n : normals)
     if (n.dot(up) >= cos_support_angle_) return true;
   const double mu = material_.friction;
+  // Two contacts whose friction cones hold opposite directions (normals at least pi - 2 atan mu
+  // apart) can carry any squeeze between them, and with a squeeze large enough friction balances
+  // any weight: a disk hanging between two contacts above its centre passes. Between two
+  // immovable bodies nothing makes that squeeze; with edmd.wedge_friction = false such a pair
+  // holds the disk only as it would without friction: the weight inside the cone of the two
+  // normals, i.e. (Farkas) the disk cannot move down without pressing into one of them. A member
+  // of the sleep group may squeeze (an arch's neighbours lean on its keystone): a pair with a
+  // member keeps the frictional test.
+  const double self_locking = -(1.0 - mu * mu) / (1.0 + mu * mu);  // cos(pi - 2 atan mu)
   for (std::size_t a = 0; a < normals.size(); ++a)
     for (std::size_t b = a + 1; b < normals.size(); ++b) {
       const Vec2& na = normals[a];
@@ -152,7 +168,8 @@ bool EdmdEngine::supported(int i) const {
       const Vec2 dt = perp(na) - perp(nb);
       const double ca = cross(up, nb) / det, cb = cross(na, up) / det;
       const double ea = cross(dt, nb) / det, eb = cross(na, dt) / det;
-      if (mu == 0.0) {
+      if (mu == 0.0 ||
+          (!settings_.wedge_friction && fixed[a] && fixed[b] && na.dot(nb) <= self_locking)) {
         if (ca >= 0.0 && cb >= 0.0) return true;
         continue;
       }
