@@ -150,6 +150,7 @@ class EdmdEngine final : public Engine {
   bool jammed(Disk& d);
   void fall_asleep(int i);
   void force_sleep(int i);
+  bool sleeping_on() const;
   bool slow(const Disk& d) const;
   void try_sleep(int i);
   bool supported(int i) const;

@@ -29,7 +29,7 @@ void EdmdEngine::fall_asleep(int i) {
 void EdmdEngine::force_sleep(int i) {
   Disk& d = disks_[i];
   // Without gravity nothing sleeps: a jammed disk has stopped (the plastic jam) and stays awake.
-  if (d.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
+  if (d.asleep || !sleeping_on()) return;
   ++forced_sleeps_;
   ++stamp_;  // no sleep group: the support of walls, corners and sleepers only
   if (!supported(i)) {
@@ -40,6 +40,11 @@ void EdmdEngine::force_sleep(int i) {
   for_neighbour_disks(d.cell, [&](int j) {
     if (j != i && !disks_[j].asleep) predict(j);
   });
+}
+
+// Sleeping needs edmd.sleep_speed > 0 and a weight to support.
+bool EdmdEngine::sleeping_on() const {
+  return settings_.sleep_speed > 0.0 && gravity_.squaredNorm() > 0.0;
 }
 
 bool EdmdEngine::slow(const Disk& d) const {
@@ -61,7 +66,7 @@ void EdmdEngine::try_sleep(int i) {
   // that disk's next collision.
   const bool lifted = lift_disk_ == i;
   lift_disk_ = -1;
-  if (d0.asleep || settings_.sleep_speed <= 0.0 || gravity_.squaredNorm() == 0.0) return;
+  if (d0.asleep || !sleeping_on()) return;
   const Vec2 own = lifted ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
   if (!(own.norm() < settings_.sleep_speed &&
         std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
