@@ -135,7 +135,11 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     if (s.at("version").get<int>() != kStateVersion)
       refuse("state version " + s.at("version").dump() + ", this engine reads version " +
              std::to_string(kStateVersion));
-    if (s.at("settings") != settings())
+    // A setting added after the state was saved is read at its default (which keeps the engine
+    // that saved it), as restore_checkpoint does for the configuration.
+    nlohmann::json saved = EdmdEngine::default_settings();
+    saved.merge_patch(s.at("settings"));
+    if (saved != settings())
       refuse("the state was saved with other engine settings: " + s.at("settings").dump());
     const nlohmann::json& disks = s.at("disks");
     if (disks.size() != disks_.size())

@@ -32,6 +32,9 @@ class EdmdEngine final : public Engine {
   DiskState state(int id) const override;
   void remove_wall(int index) override;
   nlohmann::json settings() const override;
+  /// The "edmd" settings at their defaults, in the form settings() writes them (without the
+  /// material and gravity, which every saved state holds).
+  static nlohmann::json default_settings();
   nlohmann::json counters() const override;
   void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }
 

@@ -120,6 +120,13 @@ nlohmann::json EdmdEngine::settings() const {
   return j;
 }
 
+nlohmann::json EdmdEngine::default_settings() {
+  EdmdSettings defaults;
+  SettingsRegistry r;
+  defaults.describe(r);
+  return r.to_json();
+}
+
 nlohmann::json EdmdEngine::counters() const {
   nlohmann::json events;
   long long total = 0;

@@ -84,6 +84,13 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   EdmdSettings other = set;
   other.tc = 1e-6;
   EXPECT_NE(refusal(s, other, state).find("other engine settings"), std::string::npos);
+  // A state saved before a setting existed is read with that setting at its default, and only so.
+  nlohmann::json before_setting = state;
+  ASSERT_EQ(before_setting["settings"]["edmd"].erase("wedge_friction"), 1u);
+  EXPECT_EQ(refusal(s, set, before_setting), "accepted");
+  EdmdSettings strict = set;
+  strict.wedge_friction = false;
+  EXPECT_NE(refusal(s, strict, before_setting).find("other engine settings"), std::string::npos);
   EXPECT_NE(refusal(test::silo_scene(kN - 1, 0.3, 0.3, 3), set, state)
                 .find("the state has 30 disks, the scene 29"),
             std::string::npos);
