@@ -22,6 +22,10 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(GSL REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(box2d 2.4 REQUIRED)
+# GLPK (Debian: libglpk-dev) has no CMake package: the sleep groups' equilibrium test solves its
+# linear feasibility problems with it (events/group_statics.cpp).
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
 
 # Warnings and bit-for-bit reproducibility (no fused multiply-add contraction) on every target.
 add_library(clogsim_flags INTERFACE)
@@ -38,7 +42,8 @@ configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/core/version.hp
 add_library(clogsim_lib STATIC)
 target_include_directories(clogsim_lib PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(clogsim_lib PUBLIC clogsim_flags Eigen3::Eigen nlohmann_json::nlohmann_json
-                                         GSL::gsl)
+                                         GSL::gsl ${GLPK_LIBRARY})
+target_include_directories(clogsim_lib PRIVATE ${GLPK_INCLUDE_DIR})
 if(CLOGSIM_TESTS)
   enable_testing()  # before validation/, whose programs register tests too
 endif()

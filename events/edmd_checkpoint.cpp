@@ -119,6 +119,8 @@ nlohmann::json EdmdEngine::save_state() const {
             jams_, forced_sleeps_}},
           {"energy_audit", {energy_gains_, largest_energy_gain_}},
           {"forced_unsupported", forced_unsupported_},
+          {"unbalanced_groups", unbalanced_groups_},
+          {"overloaded_carriers", overloaded_carriers_},
           {"forced_unsupported_frozen",
            {{"since", forced_since_},
             {"seconds", forced_unsupported_seconds_},
@@ -225,6 +227,9 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       largest_energy_gain = s.at("energy_audit").at(1).get<double>();
     }
     const long long forced_unsupported = s.value("forced_unsupported", 0LL);
+    // (none before 2026-12-24)
+    const long long unbalanced_groups = s.value("unbalanced_groups", 0LL);
+    const long long overloaded_carriers = s.value("overloaded_carriers", 0LL);
 
     // Everything read (a state refused above leaves the engine as it was): now replace it.
     disks_ = std::move(restored);
@@ -248,6 +253,8 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     energy_gains_ = energy_gains;
     largest_energy_gain_ = largest_energy_gain;
     forced_unsupported_ = forced_unsupported;
+    unbalanced_groups_ = unbalanced_groups;
+    overloaded_carriers_ = overloaded_carriers;
     forced_since_ = std::move(since);
     forced_unsupported_seconds_ = frozen_seconds;
     forced_unsupported_longest_ = frozen_longest;

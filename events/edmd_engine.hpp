@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/container/small_vector.hpp>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -157,6 +158,9 @@ class EdmdEngine final : public Engine {
   bool slow(const Disk& d) const;
   void try_sleep(int i);
   bool supported(int i) const;
+  enum class Balance { kStands, kFalling, kOverloads };
+  Balance balance_of(const boost::container::small_vector<int, 256>& members,
+                     std::vector<int>& carriers) const;
   void wake_cascade(std::vector<int> sources);
   void wake(int i, std::vector<int>& woken);
   void stall_guard(const Event& ev);
@@ -220,6 +224,9 @@ class EdmdEngine final : public Engine {
   // the kick
   double forced_unsupported_seconds_ = 0.0, forced_unsupported_longest_ = 0.0;
   long long forced_until_kick_ = 0, forced_unsupported_at_kick_ = 0;
+  // edmd.group_balance: sleep groups kept awake because they could not stand as a whole, and
+  // because their carriers could not take their load (the carriers woke)
+  long long unbalanced_groups_ = 0, overloaded_carriers_ = 0;
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
   double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };

@@ -165,6 +165,8 @@ nlohmann::json EdmdEngine::counters() const {
           {"forced_sleeps_unsupported_longest", forced_longest},
           {"forced_sleeps_unsupported_until_kick", forced_until_kick_},
           {"forced_sleeps_unsupported_at_kick", forced_unsupported_at_kick_},
+          {"unbalanced_groups", unbalanced_groups_},
+          {"overloaded_carriers", overloaded_carriers_},
           {"energy_gains", energy_gains_},
           {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},

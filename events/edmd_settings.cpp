@@ -32,6 +32,9 @@ void EdmdSettings::describe(SettingsRegistry& r) {
         "a disk wedged between two immovable contacts with opposite friction cones counts as "
         "supported by friction (any squeeze; true) or only if it cannot move down without pressing "
         "into one of them (false)");
+  r.add("edmd.group_balance", &group_balance,
+        "a sleep group falls asleep only if one set of contact forces holds all its members at "
+        "once (true), or when each member is supported on its own (false)");
   r.add("edmd.tc", &tc, "s",
         "TC model: a collision is elastic if either disk collided less than tc ago (0: off)",
         {0.0, kInf, false, true});

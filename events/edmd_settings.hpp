@@ -50,6 +50,18 @@ struct EdmdSettings {
   /// with a member of the sleep group keep the frictional test either way.
   bool wedge_friction = true;
 
+  /// false: a sleep group falls asleep when each member, tested on its own, is supported by walls,
+  /// corners, sleepers and the other members (each free to lean on another with forces of its own
+  /// choosing), and a sleeper carries any load. true, three more conditions (edmd_sleep.cpp):
+  /// no awake disk that is not slow touches the group (it may be resting on it between hops); the
+  /// group stands as a whole, one set of contact forces inside the Coulomb cones balancing every
+  /// member's weight and torque at once (group_statics.hpp, a linear feasibility problem); and the
+  /// sleepers it touches can take its load, each on its own walls and sleepers (if not, they wake).
+  /// Sound on small scenes, but a dense pile then does not fall asleep (some disk touching it is
+  /// always between two hops): not affordable for the experiment (measured in
+  /// validation/paper/edmd-sweep-v2/README.md, "The joint test").
+  bool group_balance = false;
+
   /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
   /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked
   /// packing (gap / speed ~ 1e-9 m / 1e-3 m/s), or the packing cannot cool.

@@ -8,6 +8,7 @@
 
 #include "events/edmd_engine.hpp"
 #include "events/edmd_engine_internal.hpp"
+#include "events/group_statics.hpp"
 #include "geometry/contact_time.hpp"
 
 namespace clogsim {
@@ -74,6 +75,7 @@ void EdmdEngine::try_sleep(int i) {
   ++stamp_;
   boost::container::small_vector<int, 256> group{i};  // (no allocation up to 256 disks)
   mark_[i] = stamp_;
+  bool pushed = false;
   for (std::size_t k = 0; k < group.size(); ++k) {
     // Once i's own neighbours are in, i can be tested: it is supported by exactly the members it
     // touches, all of which are in (the ones further out only matter to them), and the pruning
@@ -84,12 +86,19 @@ void EdmdEngine::try_sleep(int i) {
     for_neighbour_disks(d.cell, [&](int j) {
       if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
       const Disk& o = disks_[j];
-      if (mark_[j] == stamp_ || o.asleep || !slow(o)) return;  // (i itself is marked)
+      if (mark_[j] == stamp_ || o.asleep) return;  // (i itself is marked)
+      if (!slow(o)) {
+        // edmd.group_balance: a moving disk that touches the group may be resting on it (between
+        // two of its hops): the group waits.
+        if (settings_.group_balance && touching(d, p, o)) pushed = true;
+        return;
+      }
       if (touching(d, p, o)) {
         mark_[j] = stamp_;
         group.push_back(j);
       }
     });
+    if (pushed) return;
   }
   // Iterated removal of the unsupported members. Support only shrinks as members leave, so what
   // remains does not depend on the order: each member is tested once, and again only when a
@@ -109,6 +118,19 @@ void EdmdEngine::try_sleep(int i) {
   boost::container::small_vector<int, 256> members;
   for (int j : group)
     if (mark_[j] == stamp_) members.push_back(j);
+  if (settings_.group_balance) {
+    std::vector<int> carriers;
+    const Balance b = balance_of(members, carriers);
+    if (b == Balance::kFalling) {
+      ++unbalanced_groups_;
+      return;
+    }
+    if (b == Balance::kOverloads) {
+      ++overloaded_carriers_;
+      wake_cascade(carriers);
+      return;
+    }
+  }
   for (int j : members) fall_asleep(j);
   // A sleeper has no events of its own: the awake neighbours predicted their contacts with it as
   // with a falling disk, so they predict again, now against an immovable one.
@@ -196,6 +218,85 @@ bool EdmdEngine::supported(int i) const {
       if (ok && lo <= hi) return true;
     }
   return false;
+}
+
+// edmd.group_balance: do the members (marked, mark_ == stamp_) stand as a whole on walls,
+// corners, sleepers and each other, and can the sleepers they touch (the carriers) take their
+// load? Contacts are those supported() sees, each pair once. First test: the carriers immovable
+// (as every sleeper is to an awake disk); if the members cannot stand so, they are falling.
+// Second test: the carriers movable too, each on its own walls, corners and the other sleepers
+// (immovable): if that fails, the members' load would move their carriers, which wake (in
+// `carriers`). One layer only: what the carriers rest on is not asked again.
+EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<int, 256>& members,
+                                           std::vector<int>& carriers) const {
+  carriers.clear();
+  boost::container::small_vector<int, 256> sorted(members.begin(), members.end());
+  std::sort(sorted.begin(), sorted.end());
+  const int m = static_cast<int>(sorted.size());
+  auto member_index = [&](int id) {
+    return static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), id) - sorted.begin());
+  };
+  auto carrier_index = [&](int id) {  // (few carriers: a linear search)
+    for (std::size_t k = 0; k < carriers.size(); ++k)
+      if (carriers[k] == id) return m + static_cast<int>(k);
+    return -1;
+  };
+  // Contacts of body `a` (index ia) with walls and with the disks `other` accepts, which returns
+  // the partner's index (-1: immovable) or skips it (-2).
+  std::vector<StaticContact> contacts;
+  auto contacts_of = [&](int a, int ia, auto other) {
+    const Disk& d = disks_[a];
+    const Vec2 p = position_at(d, time_);
+    for (int w : cells_[d.cell].walls) {
+      if (!wall_live_[w]) continue;
+      const Vec2 dr = p - closest_point(walls_[w].segment, p);
+      const double dist = dr.norm();
+      if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius)
+        contacts.push_back({ia, -1, dr / dist});
+    }
+    for_neighbour_disks(d.cell, [&](int j) {
+      if (j == a) return;
+      const Disk& o = disks_[j];
+      const Vec2 dr = min_image(p - position_at(o, time_));
+      const double dist = dr.norm();
+      if (dist - (d.radius + o.radius) >= settings_.contact_gap * std::min(d.radius, o.radius))
+        return;
+      const int ib = other(j);
+      if (ib != -2) contacts.push_back({ia, ib, dr / dist});
+    });
+  };
+  for (int a = 0; a < m; ++a)
+    contacts_of(sorted[a], a, [&](int j) {
+      if (mark_[j] == stamp_) return j > sorted[a] ? member_index(j) : -2;  // each pair once
+      if (!disks_[j].asleep) return -2;
+      int k = carrier_index(j);
+      if (k < 0) {
+        carriers.push_back(j);
+        k = m + static_cast<int>(carriers.size()) - 1;
+      }
+      return k;
+    });
+  std::vector<double> weight(m + carriers.size());
+  for (int a = 0; a < m; ++a) weight[a] = disks_[sorted[a]].mass;
+  for (std::size_t k = 0; k < carriers.size(); ++k) weight[m + k] = disks_[carriers[k]].mass;
+  const Vec2 up = -gravity_.normalized();
+  const double mu = material_.friction, slack = std::sin(settings_.support_angle);
+  // The first test: the members' contacts, carriers immovable (weights of carriers 0, unused).
+  std::vector<StaticContact> on_fixed = contacts;
+  for (StaticContact& c : on_fixed)
+    if (c.b >= m) c.b = -1;
+  std::vector<double> members_only(weight.begin(), weight.begin() + m);
+  // (A lone member passed supported(), which is this test for one disk.)
+  if (m > 1 && !group_in_balance(on_fixed, members_only, up, mu, slack)) return Balance::kFalling;
+  if (carriers.empty()) return Balance::kStands;
+  for (std::size_t k = 0; k < carriers.size(); ++k)
+    contacts_of(carriers[k], m + static_cast<int>(k), [&](int j) {
+      if (mark_[j] == stamp_ || !disks_[j].asleep) return -2;  // members: counted above
+      const int ib = carrier_index(j);
+      if (ib >= 0) return j > carriers[k] ? ib : -2;
+      return -1;
+    });
+  return group_in_balance(contacts, weight, up, mu, slack) ? Balance::kStands : Balance::kOverloads;
 }
 
 void EdmdEngine::wake(int i, std::vector<int>& woken) {

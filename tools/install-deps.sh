@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake
   libeigen3-dev libboost-dev libboost-program-options-dev libgsl-dev nlohmann-json3-dev
+  libglpk-dev  # the sleep groups' equilibrium test (events/group_statics.cpp)
   libbox2d-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-scipy

@@ -93,5 +93,76 @@ TEST(EdmdSupport, NoForcedSleepWithoutGravity) {
   EXPECT_EQ(c["sleeps"].get<long long>(), 0);
 }
 
+// Disk 0 on a floor; disk 1 on disk 0 (line of centres 30 degrees from the vertical) and against
+// a wall on its right; all at rest, 1e-8 R from contact. Each stands when tested alone (1 leans
+// on 0 and on the wall), but together only for mu >= 1 (tests/events/test_group_statics.cpp): at
+// mu = 0.5 disk 1 pushes disk 0 away and falls. With edmd.group_balance = false the pair falls
+// asleep at the first landing and stays. With true, disk 1 ends on the floor (down by
+// 2 R cos 30 = 1.73 R) and disk 0 where it goes without sleeping (sleep_speed = 0): 0.18 m to the
+// left. (Before a moving disk touching the group kept it awake, disk 0 fell asleep alone between
+// two hops of disk 1, was woken as an overloaded carrier, lost its speed each time and crept
+// 0.4 mm in 1 s.)
+Scene leaning_pair(double drop = 0.0) {
+  const double r = test::kRo, gap = 1e-8 * test::kRo;
+  const double c30 = std::cos(test::kPi / 6.0), s30 = 0.5;
+  Scene s;
+  s.walls.push_back({{Vec2(-2.0, 0.0), Vec2(2.0, 0.0)}, false});
+  const Vec2 a(0.0, r + gap);
+  const Vec2 b = a + (2.0 * r + gap) * Vec2(s30, c30);
+  s.walls.push_back({{Vec2(b.x() + r + gap, 0.0), Vec2(b.x() + r + gap, 1.0)}, false});
+  test::add_disk(s, r, a);
+  test::add_disk(s, r, b + Vec2(0.0, drop));
+  return s;
+}
+
+TEST(EdmdSupport, AGroupThatCannotStandAsAWholeStaysAwakeIfAsked) {
+  EdmdSettings awake;
+  awake.sleep_speed = 0.0;
+  EdmdEngine free(leaning_pair(), awake);
+  free.advance(1.0);
+  ASSERT_LT(free.state(0).position.x(), -0.1);
+  for (bool balance : {false, true}) {
+    EdmdSettings set;
+    set.group_balance = balance;
+    set.validate = true;
+    EdmdEngine eng(leaning_pair(), set);
+    const double y1 = eng.state(1).position.y();
+    eng.advance(1.0);
+    const auto c = eng.counters();
+    if (!balance) {
+      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
+      EXPECT_NEAR(eng.state(1).position.y(), y1, 1e-6);
+      EXPECT_EQ(c["unbalanced_groups"].get<long long>(), 0);
+    } else {
+      EXPECT_GT(c["unbalanced_groups"].get<long long>(), 0);
+      EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
+      EXPECT_NEAR(eng.state(0).position.x(), free.state(0).position.x(), 1e-6);
+    }
+  }
+}
+
+// The same pair with disk 1 dropped from 1e-5 R above its place: disk 0 lands first and falls
+// asleep alone (it stands on the floor); disk 1 lands on it at 3.6 mm/s (below wake_speed: disk 0
+// is immovable to it) and could sleep on it and the wall, but disk 0 cannot take that load
+// (group_balance's carrier test): disk 0 wakes, and the pair comes apart as before.
+TEST(EdmdSupport, ASleeperThatCannotTakeTheLoadWakes) {
+  for (bool balance : {false, true}) {
+    EdmdSettings set;
+    set.group_balance = balance;
+    set.validate = true;
+    EdmdEngine eng(leaning_pair(1e-5 * test::kRo), set);
+    eng.advance(1.0);
+    const auto c = eng.counters();
+    if (!balance) {
+      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
+      EXPECT_GT(eng.state(1).position.y(), 2.7 * test::kRo);
+    } else {
+      EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
+      EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
+      EXPECT_LT(eng.state(0).position.x(), -0.1);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace clogsim
