@@ -121,6 +121,12 @@ nlohmann::json EdmdEngine::save_state() const {
           {"forced_unsupported", forced_unsupported_},
           {"unbalanced_groups", unbalanced_groups_},
           {"overloaded_carriers", overloaded_carriers_},
+          {"balance_audit",
+           {{"since", unbalanced_since_},
+            {"falling", audit_falling_},
+            {"overloading", audit_overloading_},
+            {"disks", audit_disks_},
+            {"seconds", audit_seconds_}}},
           {"forced_unsupported_frozen",
            {{"since", forced_since_},
             {"seconds", forced_unsupported_seconds_},
@@ -230,6 +236,20 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     // (none before 2026-12-24)
     const long long unbalanced_groups = s.value("unbalanced_groups", 0LL);
     const long long overloaded_carriers = s.value("overloaded_carriers", 0LL);
+    std::vector<double> audit_since(disks_.size(), -1.0);
+    long long audit_falling = 0, audit_overloading = 0, audit_disks = 0;
+    double audit_seconds = 0.0;
+    if (s.contains("balance_audit")) {
+      const nlohmann::json& a = s.at("balance_audit");
+      audit_since = a.at("since").get<std::vector<double>>();
+      if (audit_since.size() != disks_.size())
+        refuse("balance_audit.since has " + std::to_string(audit_since.size()) + " entries for " +
+               std::to_string(disks_.size()) + " disks");
+      audit_falling = a.at("falling").get<long long>();
+      audit_overloading = a.at("overloading").get<long long>();
+      audit_disks = a.at("disks").get<long long>();
+      audit_seconds = a.at("seconds").get<double>();
+    }
 
     // Everything read (a state refused above leaves the engine as it was): now replace it.
     disks_ = std::move(restored);
@@ -255,6 +275,11 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     forced_unsupported_ = forced_unsupported;
     unbalanced_groups_ = unbalanced_groups;
     overloaded_carriers_ = overloaded_carriers;
+    unbalanced_since_ = std::move(audit_since);
+    audit_falling_ = audit_falling;
+    audit_overloading_ = audit_overloading;
+    audit_disks_ = audit_disks;
+    audit_seconds_ = audit_seconds;
     forced_since_ = std::move(since);
     forced_unsupported_seconds_ = frozen_seconds;
     forced_unsupported_longest_ = frozen_longest;

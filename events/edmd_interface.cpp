@@ -138,7 +138,9 @@ nlohmann::json EdmdEngine::counters() const {
   double kinetic_integral = kinetic_integral_;  // plus the flights not yet streamed to time()
   double forced_seconds = forced_unsupported_seconds_;  // plus those still asleep
   double forced_longest = forced_unsupported_longest_;
+  double audit_seconds = audit_seconds_;  // plus those still asleep
   for (std::size_t k = 0; k < disks_.size(); ++k) {
+    if (unbalanced_since_[k] >= 0.0) audit_seconds += time_ - unbalanced_since_[k];
     const Disk& d = disks_[k];
     asleep += d.asleep ? 1 : 0;
     if (!d.asleep) kinetic_integral += flight_kinetic_integral(d, time_ - d.t);
@@ -167,6 +169,10 @@ nlohmann::json EdmdEngine::counters() const {
           {"forced_sleeps_unsupported_at_kick", forced_unsupported_at_kick_},
           {"unbalanced_groups", unbalanced_groups_},
           {"overloaded_carriers", overloaded_carriers_},
+          {"balance_audit_falling_groups", audit_falling_},
+          {"balance_audit_overloading_groups", audit_overloading_},
+          {"balance_audit_disks", audit_disks_},
+          {"balance_audit_seconds", audit_seconds},
           {"energy_gains", energy_gains_},
           {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},

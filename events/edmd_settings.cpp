@@ -35,6 +35,8 @@ void EdmdSettings::describe(SettingsRegistry& r) {
   r.add("edmd.group_balance", &group_balance,
         "a sleep group falls asleep only if one set of contact forces holds all its members at "
         "once (true), or when each member is supported on its own (false)");
+  r.add("edmd.audit_balance", &audit_balance,
+        "count the sleep groups that group_balance's test would refuse, without acting on it");
   r.add("edmd.tc", &tc, "s",
         "TC model: a collision is elastic if either disk collided less than tc ago (0: off)",
         {0.0, kInf, false, true});

@@ -62,6 +62,12 @@ struct EdmdSettings {
   /// validation/paper/edmd-sweep-v2/README.md, "The joint test").
   bool group_balance = false;
 
+  /// With group_balance = false: give every group that falls asleep group_balance's two static
+  /// tests (does it stand as a whole; can its carriers take its load) without acting on them, and
+  /// count the groups that fail and the disk-seconds their members sleep until woken (counters
+  /// "balance_audit_*"). The events are the same as without it.
+  bool audit_balance = false;
+
   /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
   /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked
   /// packing (gap / speed ~ 1e-9 m / 1e-3 m/s), or the packing cannot cool.

@@ -86,6 +86,7 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
   disks_.resize(n);
   mark_.assign(n, 0);
   forced_since_.assign(n, -1.0);
+  unbalanced_since_.assign(n, -1.0);
   for (int i = 0; i < n; ++i) {
     const DiskProperties& p = scene.disks[i];
     const DiskState& s = scene.initial[i];

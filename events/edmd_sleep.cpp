@@ -131,6 +131,15 @@ void EdmdEngine::try_sleep(int i) {
       return;
     }
   }
+  if (settings_.audit_balance && !settings_.group_balance) {
+    std::vector<int> carriers;
+    const Balance b = balance_of(members, carriers);
+    if (b != Balance::kStands) {
+      ++(b == Balance::kFalling ? audit_falling_ : audit_overloading_);
+      audit_disks_ += static_cast<long long>(members.size());
+      for (int j : members) unbalanced_since_[j] = time_;
+    }
+  }
   for (int j : members) fall_asleep(j);
   // A sleeper has no events of its own: the awake neighbours predicted their contacts with it as
   // with a falling disk, so they predict again, now against an immovable one.
@@ -312,6 +321,10 @@ void EdmdEngine::wake(int i, std::vector<int>& woken) {
     forced_unsupported_seconds_ += time_ - forced_since_[i];
     forced_unsupported_longest_ = std::max(forced_unsupported_longest_, time_ - forced_since_[i]);
     forced_since_[i] = -1.0;
+  }
+  if (unbalanced_since_[i] >= 0.0) {
+    audit_seconds_ += time_ - unbalanced_since_[i];
+    unbalanced_since_[i] = -1.0;
   }
   woken.push_back(i);
 }

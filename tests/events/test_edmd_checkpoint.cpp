@@ -42,25 +42,31 @@ std::unique_ptr<EdmdEngine> run(const Scene& s, const EdmdSettings& set, int sto
   return eng;
 }
 
+// Also with edmd.audit_balance, whose sleepers' times (balance_audit_seconds) span the stop.
 TEST(EdmdCheckpoint, RestoredRunContinuesBitForBit) {
   const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
-  EdmdSettings set;
-  const auto whole = run(s, set, -1);
-  EXPECT_GT(whole->counters()["sleeps"].get<long long>(), 0);
-  EXPECT_GT(whole->counters()["elastic_tc"].get<long long>(), 0);
-  for (int stop_at : {2, 5}) {  // among sleeping kicked disks; after the opening
-    const auto resumed = run(s, set, stop_at);
-    EXPECT_EQ(resumed->counters().dump(), whole->counters().dump()) << "stopped after " << stop_at;
-    EXPECT_EQ(resumed->time(), whole->time());
-    for (int i = 0; i < kN; ++i) {
-      const DiskState a = whole->state(i), b = resumed->state(i);
-      EXPECT_EQ(a.position, b.position) << i << ", stopped after " << stop_at;
-      EXPECT_EQ(a.velocity, b.velocity) << i;
-      EXPECT_EQ(a.angle, b.angle) << i;
-      EXPECT_EQ(a.omega, b.omega) << i;
-      EXPECT_EQ(whole->asleep(i), resumed->asleep(i)) << i;
+  for (bool audit : {false, true}) {
+    EdmdSettings set;
+    set.audit_balance = audit;
+    const auto whole = run(s, set, -1);
+    EXPECT_GT(whole->counters()["sleeps"].get<long long>(), 0);
+    EXPECT_GT(whole->counters()["elastic_tc"].get<long long>(), 0);
+    EXPECT_EQ(whole->counters()["balance_audit_disks"].get<long long>() > 0, audit);
+    for (int stop_at : {2, 5}) {  // among sleeping kicked disks; after the opening
+      const auto resumed = run(s, set, stop_at);
+      EXPECT_EQ(resumed->counters().dump(), whole->counters().dump())
+          << "stopped after " << stop_at;
+      EXPECT_EQ(resumed->time(), whole->time());
+      for (int i = 0; i < kN; ++i) {
+        const DiskState a = whole->state(i), b = resumed->state(i);
+        EXPECT_EQ(a.position, b.position) << i << ", stopped after " << stop_at;
+        EXPECT_EQ(a.velocity, b.velocity) << i;
+        EXPECT_EQ(a.angle, b.angle) << i;
+        EXPECT_EQ(a.omega, b.omega) << i;
+        EXPECT_EQ(whole->asleep(i), resumed->asleep(i)) << i;
+      }
+      EXPECT_EQ(resumed->save_state(), whole->save_state()) << "stopped after " << stop_at;
     }
-    EXPECT_EQ(resumed->save_state(), whole->save_state()) << "stopped after " << stop_at;
   }
 }
 

@@ -164,5 +164,34 @@ TEST(EdmdSupport, ASleeperThatCannotTakeTheLoadWakes) {
   }
 }
 
+// edmd.audit_balance counts what group_balance would refuse, and changes nothing: on the leaning
+// pair (it falls asleep as a group that cannot stand) and on the dropped pair (disk 1 sleeps on a
+// carrier that cannot take its load) the events and end states are those without the audit; the
+// refused group and its disks are counted, and they sleep from then to the end (t = 1 s).
+TEST(EdmdSupport, TheBalanceAuditCountsWithoutActing) {
+  for (double drop : {0.0, 1e-5 * test::kRo}) {
+    EdmdSettings plain, audit;
+    audit.audit_balance = true;
+    EdmdEngine a(leaning_pair(drop), plain), b(leaning_pair(drop), audit);
+    a.advance(1.0);
+    b.advance(1.0);
+    auto ca = a.counters(), cb = b.counters();
+    EXPECT_EQ(ca["events_total"], cb["events_total"]) << drop;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(a.state(i).position, b.state(i).position) << drop;
+      EXPECT_TRUE(b.asleep(i)) << drop;
+    }
+    EXPECT_EQ(ca["balance_audit_disks"].get<long long>(), 0);
+    const bool dropped = drop > 0.0;
+    EXPECT_EQ(cb["balance_audit_falling_groups"].get<long long>(), dropped ? 0 : 1) << drop;
+    EXPECT_EQ(cb["balance_audit_overloading_groups"].get<long long>(), dropped ? 1 : 0) << drop;
+    EXPECT_EQ(cb["balance_audit_disks"].get<long long>(), dropped ? 1 : 2) << drop;
+    // Asleep from (nearly) the start: the landings take under 2 ms.
+    const double seconds = cb["balance_audit_seconds"].get<double>();
+    EXPECT_GT(seconds, (dropped ? 1 : 2) * 0.99) << drop;
+    EXPECT_LE(seconds, (dropped ? 1 : 2) * 1.0) << drop;
+  }
+}
+
 }  // namespace
 }  // namespace clogsim
