@@ -125,6 +125,7 @@ nlohmann::json EdmdEngine::save_state() const {
            {{"since", unbalanced_since_},
             {"falling", audit_falling_},
             {"overloading", audit_overloading_},
+            {"carriers_fall", audit_carriers_fall_},
             {"disks", audit_disks_},
             {"seconds", audit_seconds_}}},
           {"forced_unsupported_frozen",
@@ -237,7 +238,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     const long long unbalanced_groups = s.value("unbalanced_groups", 0LL);
     const long long overloaded_carriers = s.value("overloaded_carriers", 0LL);
     std::vector<double> audit_since(disks_.size(), -1.0);
-    long long audit_falling = 0, audit_overloading = 0, audit_disks = 0;
+    long long audit_falling = 0, audit_overloading = 0, audit_carriers_fall = 0, audit_disks = 0;
     double audit_seconds = 0.0;
     if (s.contains("balance_audit")) {
       const nlohmann::json& a = s.at("balance_audit");
@@ -247,6 +248,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
                std::to_string(disks_.size()) + " disks");
       audit_falling = a.at("falling").get<long long>();
       audit_overloading = a.at("overloading").get<long long>();
+      audit_carriers_fall = a.at("carriers_fall").get<long long>();
       audit_disks = a.at("disks").get<long long>();
       audit_seconds = a.at("seconds").get<double>();
     }
@@ -278,6 +280,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     unbalanced_since_ = std::move(audit_since);
     audit_falling_ = audit_falling;
     audit_overloading_ = audit_overloading;
+    audit_carriers_fall_ = audit_carriers_fall;
     audit_disks_ = audit_disks;
     audit_seconds_ = audit_seconds;
     forced_since_ = std::move(since);

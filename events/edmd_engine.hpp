@@ -158,7 +158,7 @@ class EdmdEngine final : public Engine {
   bool slow(const Disk& d) const;
   void try_sleep(int i);
   bool supported(int i) const;
-  enum class Balance { kStands, kFalling, kOverloads };
+  enum class Balance { kStands, kFalling, kOverloads, kCarriersFall };
   Balance balance_of(const boost::container::small_vector<int, 256>& members,
                      std::vector<int>& carriers) const;
   void wake_cascade(std::vector<int> sources);
@@ -230,7 +230,8 @@ class EdmdEngine final : public Engine {
   // edmd.audit_balance: groups that fell asleep though they would fail group_balance's test
   // (cannot stand as a whole / overload their carriers), their members, and the disk-seconds
   // those members slept until woken (unbalanced_since_: when each fell asleep so, -1 if not)
-  long long audit_falling_ = 0, audit_overloading_ = 0, audit_disks_ = 0;
+  // (the carriers would not stand even without the group's load)
+  long long audit_falling_ = 0, audit_overloading_ = 0, audit_carriers_fall_ = 0, audit_disks_ = 0;
   double audit_seconds_ = 0.0;
   std::vector<double> unbalanced_since_;
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)

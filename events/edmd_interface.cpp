@@ -171,6 +171,7 @@ nlohmann::json EdmdEngine::counters() const {
           {"overloaded_carriers", overloaded_carriers_},
           {"balance_audit_falling_groups", audit_falling_},
           {"balance_audit_overloading_groups", audit_overloading_},
+          {"balance_audit_on_falling_carriers_groups", audit_carriers_fall_},
           {"balance_audit_disks", audit_disks_},
           {"balance_audit_seconds", audit_seconds},
           {"energy_gains", energy_gains_},

@@ -84,15 +84,14 @@ void EdmdEngine::try_sleep(int i) {
     const Disk& d = disks_[group[k]];
     const Vec2 p = position_at(d, time_);
     for_neighbour_disks(d.cell, [&](int j) {
-      if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
       const Disk& o = disks_[j];
-      if (mark_[j] == stamp_ || o.asleep) return;  // (i itself is marked)
-      if (!slow(o)) {
-        // edmd.group_balance: a moving disk that touches the group may be resting on it (between
-        // two of its hops): the group waits.
-        if (settings_.group_balance && touching(d, p, o)) pushed = true;
-        return;
-      }
+      // edmd.group_balance: a moving disk that touches the group may be resting on it (between
+      // two of its hops): the group waits. (Before the size cap: a full group is touched too.)
+      if (settings_.group_balance && mark_[j] != stamp_ && !o.asleep && !slow(o) &&
+          touching(d, p, o))
+        pushed = true;
+      if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
+      if (mark_[j] == stamp_ || o.asleep || !slow(o)) return;  // (i itself is marked)
       if (touching(d, p, o)) {
         mark_[j] = stamp_;
         group.push_back(j);
@@ -125,7 +124,7 @@ void EdmdEngine::try_sleep(int i) {
       ++unbalanced_groups_;
       return;
     }
-    if (b == Balance::kOverloads) {
+    if (b == Balance::kOverloads || b == Balance::kCarriersFall) {
       ++overloaded_carriers_;
       wake_cascade(carriers);
       return;
@@ -135,7 +134,9 @@ void EdmdEngine::try_sleep(int i) {
     std::vector<int> carriers;
     const Balance b = balance_of(members, carriers);
     if (b != Balance::kStands) {
-      ++(b == Balance::kFalling ? audit_falling_ : audit_overloading_);
+      ++(b == Balance::kFalling     ? audit_falling_
+         : b == Balance::kOverloads ? audit_overloading_
+                                    : audit_carriers_fall_);
       audit_disks_ += static_cast<long long>(members.size());
       for (int j : members) unbalanced_since_[j] = time_;
     }
@@ -234,8 +235,11 @@ bool EdmdEngine::supported(int i) const {
 // load? Contacts are those supported() sees, each pair once. First test: the carriers immovable
 // (as every sleeper is to an awake disk); if the members cannot stand so, they are falling.
 // Second test: the carriers movable too, each on its own walls, corners and the other sleepers
-// (immovable): if that fails, the members' load would move their carriers, which wake (in
-// `carriers`). One layer only: what the carriers rest on is not asked again.
+// (immovable): if that fails, the members' load would move their carriers (kOverloads), unless
+// the carriers cannot stand even alone (kCarriersFall: a forced sleeper, say); either way they are
+// in `carriers`, and group_balance wakes them. One layer only: what the carriers rest on is not
+// asked again. The tolerance of the single-contact test (support_angle) holds at any load and
+// friction (group_statics.hpp), so a lone member that passed supported() passes the first test.
 EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<int, 256>& members,
                                            std::vector<int>& carriers) const {
   carriers.clear();
@@ -268,7 +272,8 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
       const Disk& o = disks_[j];
       const Vec2 dr = min_image(p - position_at(o, time_));
       const double dist = dr.norm();
-      if (dist - (d.radius + o.radius) >= settings_.contact_gap * std::min(d.radius, o.radius))
+      if (dist == 0.0 ||  // (coincident centres: no normal; never in a valid state)
+          dist - (d.radius + o.radius) >= settings_.contact_gap * std::min(d.radius, o.radius))
         return;
       const int ib = other(j);
       if (ib != -2) contacts.push_back({ia, ib, dr / dist});
@@ -289,14 +294,13 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
   for (int a = 0; a < m; ++a) weight[a] = disks_[sorted[a]].mass;
   for (std::size_t k = 0; k < carriers.size(); ++k) weight[m + k] = disks_[carriers[k]].mass;
   const Vec2 up = -gravity_.normalized();
-  const double mu = material_.friction, slack = std::sin(settings_.support_angle);
-  // The first test: the members' contacts, carriers immovable (weights of carriers 0, unused).
+  const double mu = material_.friction, tilt = std::tan(settings_.support_angle);
+  // The first test: the members' contacts, carriers immovable.
   std::vector<StaticContact> on_fixed = contacts;
   for (StaticContact& c : on_fixed)
     if (c.b >= m) c.b = -1;
-  std::vector<double> members_only(weight.begin(), weight.begin() + m);
-  // (A lone member passed supported(), which is this test for one disk.)
-  if (m > 1 && !group_in_balance(on_fixed, members_only, up, mu, slack)) return Balance::kFalling;
+  const std::vector<double> members_only(weight.begin(), weight.begin() + m);
+  if (!group_in_balance(on_fixed, members_only, up, mu, tilt)) return Balance::kFalling;
   if (carriers.empty()) return Balance::kStands;
   for (std::size_t k = 0; k < carriers.size(); ++k)
     contacts_of(carriers[k], m + static_cast<int>(k), [&](int j) {
@@ -305,7 +309,16 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
       if (ib >= 0) return j > carriers[k] ? ib : -2;
       return -1;
     });
-  return group_in_balance(contacts, weight, up, mu, slack) ? Balance::kStands : Balance::kOverloads;
+  if (group_in_balance(contacts, weight, up, mu, tilt)) return Balance::kStands;
+  // Refused: by the members' load, or would the carriers not stand even without it (a forced
+  // sleeper, say)? The carriers alone, renumbered from 0.
+  std::vector<StaticContact> carriers_only;
+  for (const StaticContact& c : contacts)
+    if (c.a >= m && (c.b < 0 || c.b >= m))
+      carriers_only.push_back({c.a - m, c.b < 0 ? -1 : c.b - m, c.normal});
+  const std::vector<double> carrier_weight(weight.begin() + m, weight.end());
+  return group_in_balance(carriers_only, carrier_weight, up, mu, tilt) ? Balance::kOverloads
+                                                                       : Balance::kCarriersFall;
 }
 
 void EdmdEngine::wake(int i, std::vector<int>& woken) {

@@ -1,12 +1,13 @@
 // The joint equilibrium of a sleep group as a linear feasibility problem (group_statics.hpp).
 // Unknowns: N_c >= 0 and T_c per contact. Rows: for each disk, the force balance (x, y) and the
-// relaxed torque balance; for each contact, the Coulomb cone mu N_c - T_c >= 0 and
-// mu N_c + T_c >= 0. Any feasible point will do: the objective is 0, and the simplex answers
-// whether the rows can be met.
+// relaxed torque balance, sum T - tilt sum N <= 0 and sum T + tilt sum N >= 0; for each contact,
+// the Coulomb cone m N_c - T_c >= 0 and m N_c + T_c >= 0, m = max(mu, tilt). Any feasible point
+// will do: the objective is 0, and the simplex answers whether the rows can be met.
 #include "events/group_statics.hpp"
 
 #include <glpk.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -23,13 +24,12 @@ struct LpDeleter {
 }  // namespace
 
 bool group_in_balance(const std::vector<StaticContact>& contacts, const std::vector<double>& weight,
-                      const Vec2& up, double mu, double torque_slack) {
+                      const Vec2& up, double mu, double tilt) {
   const int disks = static_cast<int>(weight.size());
-  if (!(mu >= 0.0) || !std::isfinite(mu) || !(torque_slack >= 0.0) ||
-      !std::isfinite(torque_slack) || !up.allFinite())
+  if (!(mu >= 0.0) || !std::isfinite(mu) || !(tilt >= 0.0) || !std::isfinite(tilt) ||
+      !up.allFinite())
     throw std::invalid_argument(
-        "group_in_balance: mu, torque_slack and up must be finite, "
-        "mu and torque_slack not negative");
+        "group_in_balance: mu, tilt and up must be finite, mu and tilt not negative");
   for (double w : weight)
     if (!(w >= 0.0) || !std::isfinite(w))
       throw std::invalid_argument("group_in_balance: a weight is negative or not finite");
@@ -46,15 +46,16 @@ bool group_in_balance(const std::vector<StaticContact>& contacts, const std::vec
 
   std::unique_ptr<glp_prob, LpDeleter> lp(glp_create_prob());
   const int n_contacts = static_cast<int>(contacts.size());
-  const bool friction = mu > 0.0;
-  const int rows = 3 * disks + (friction ? 2 * n_contacts : 0);
+  const double cone = std::max(mu, tilt);
+  const bool friction = cone > 0.0;
+  const int rows = 4 * disks + (friction ? 2 * n_contacts : 0);
   glp_add_rows(lp.get(), rows);
   for (int k = 0; k < disks; ++k) {
     const double w = weight[k] / scale;
-    glp_set_row_bnds(lp.get(), 3 * k + 1, GLP_FX, w * up.x(), w * up.x());
-    glp_set_row_bnds(lp.get(), 3 * k + 2, GLP_FX, w * up.y(), w * up.y());
-    const double slack = torque_slack * w;
-    glp_set_row_bnds(lp.get(), 3 * k + 3, slack > 0.0 ? GLP_DB : GLP_FX, -slack, slack);
+    glp_set_row_bnds(lp.get(), 4 * k + 1, GLP_FX, w * up.x(), w * up.x());
+    glp_set_row_bnds(lp.get(), 4 * k + 2, GLP_FX, w * up.y(), w * up.y());
+    glp_set_row_bnds(lp.get(), 4 * k + 3, GLP_UP, 0.0, 0.0);  // sum T - tilt sum N <= 0
+    glp_set_row_bnds(lp.get(), 4 * k + 4, GLP_LO, 0.0, 0.0);  // sum T + tilt sum N >= 0
   }
   if (n_contacts == 0) {
     // No unknowns: only weightless disks are in balance.
@@ -84,20 +85,23 @@ bool group_in_balance(const std::vector<StaticContact>& contacts, const std::vec
       const int disk = side == 0 ? k.a : k.b;
       if (disk < 0) continue;
       const double sign = side == 0 ? 1.0 : -1.0;  // b feels the opposite force
-      put(3 * disk + 1, n_col, sign * n.x());
-      put(3 * disk + 1, t_col, sign * t.x());
-      put(3 * disk + 2, n_col, sign * n.y());
-      put(3 * disk + 2, t_col, sign * t.y());
-      put(3 * disk + 3, t_col, 1.0);  // the same turn for both disks
+      put(4 * disk + 1, n_col, sign * n.x());
+      put(4 * disk + 1, t_col, sign * t.x());
+      put(4 * disk + 2, n_col, sign * n.y());
+      put(4 * disk + 2, t_col, sign * t.y());
+      put(4 * disk + 3, t_col, 1.0);  // the same turn for both disks
+      put(4 * disk + 3, n_col, -tilt);
+      put(4 * disk + 4, t_col, 1.0);
+      put(4 * disk + 4, n_col, tilt);
     }
     if (friction) {
-      const int cone = 3 * disks + 2 * c + 1;
-      glp_set_row_bnds(lp.get(), cone, GLP_LO, 0.0, 0.0);  // mu N - T >= 0
-      put(cone, n_col, mu);
-      put(cone, t_col, -1.0);
-      glp_set_row_bnds(lp.get(), cone + 1, GLP_LO, 0.0, 0.0);  // mu N + T >= 0
-      put(cone + 1, n_col, mu);
-      put(cone + 1, t_col, 1.0);
+      const int row = 4 * disks + 2 * c + 1;
+      glp_set_row_bnds(lp.get(), row, GLP_LO, 0.0, 0.0);  // m N - T >= 0
+      put(row, n_col, cone);
+      put(row, t_col, -1.0);
+      glp_set_row_bnds(lp.get(), row + 1, GLP_LO, 0.0, 0.0);  // m N + T >= 0
+      put(row + 1, n_col, cone);
+      put(row + 1, t_col, 1.0);
     }
   }
   glp_load_matrix(lp.get(), static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());

@@ -22,12 +22,14 @@ struct StaticContact {
 /// True if forces at `contacts` balance the weights: for every disk k, the contact forces sum to
 /// weight[k] * up and their torques to zero. A tangential force T at a contact turns both disks
 /// it touches the same way (torque -R T on each), so the torque balance of disk k is sum T = 0
-/// over its contacts, whatever its radius; it is relaxed to |sum T| <= torque_slack weight[k],
-/// the tangential force that one contact tilted by asin(torque_slack) from the vertical needs
-/// (pass sin(edmd.support_angle): the tolerance of the single-contact test). Weights in any one
-/// unit (masses). Throws std::invalid_argument for a contact naming a disk outside the group, a
-/// negative or non-finite input.
+/// over its contacts, whatever its radius. It is relaxed to |sum T| <= tilt sum N over the
+/// disk's contacts, and the Coulomb cones to |T| <= max(mu, tilt) N: one contact tilted by
+/// theta from `up` holds its disk, and whatever rests on it, exactly when tan(theta) <= tilt
+/// (pass tan(edmd.support_angle): the tolerance of the single-contact test, at any mu).
+/// Weights in any one unit (masses). A failure of the simplex itself (never seen) answers false.
+/// Throws std::invalid_argument for a contact naming a disk outside the group, a negative or
+/// non-finite input.
 bool group_in_balance(const std::vector<StaticContact>& contacts, const std::vector<double>& weight,
-                      const Vec2& up, double mu, double torque_slack);
+                      const Vec2& up, double mu, double tilt);
 
 }  // namespace clogsim

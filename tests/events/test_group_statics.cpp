@@ -26,14 +26,22 @@ TEST(GroupStatics, ADiskOnAFloorStandsWithOrWithoutFriction) {
 }
 
 // On one contact tilted by theta the tangential force that stops sliding also turns the disk: no
-// friction holds it (it rolls), unless the tilt is within the torque slack's angle.
+// friction holds it (it rolls), unless tan(theta) is within the tilt tolerance, which holds at
+// any friction (mu = 0 included) and under any load (a heavy disk on a light one).
 TEST(GroupStatics, ADiskOnAnInclineRollsAtAnyFriction) {
   for (double mu : {0.5, 10.0})
     EXPECT_FALSE(group_in_balance({{0, -1, at_degrees(80.0)}}, {1.0}, kUp, mu, 0.0)) << mu;
-  const double slack = std::sin(1e-4);
+  const double tilt = std::tan(1e-4);
   const Vec2 slightly(-std::sin(5e-5), std::cos(5e-5)), more(-std::sin(2e-4), std::cos(2e-4));
-  EXPECT_TRUE(group_in_balance({{0, -1, slightly}}, {1.0}, kUp, 0.5, slack));
-  EXPECT_FALSE(group_in_balance({{0, -1, more}}, {1.0}, kUp, 0.5, slack));
+  for (double mu : {0.0, 0.5}) {
+    EXPECT_TRUE(group_in_balance({{0, -1, slightly}}, {1.0}, kUp, mu, tilt)) << mu;
+    EXPECT_FALSE(group_in_balance({{0, -1, slightly}}, {1.0}, kUp, mu, 0.0)) << mu;
+    EXPECT_FALSE(group_in_balance({{0, -1, more}}, {1.0}, kUp, mu, tilt)) << mu;
+    // Disk 1 (weight 4) on disk 0 (weight 1, on a floor), their contact tilted by 5e-5.
+    const std::vector<StaticContact> stack{{0, -1, kUp}, {1, 0, slightly}};
+    EXPECT_TRUE(group_in_balance(stack, {1.0, 4.0}, kUp, mu, tilt)) << mu;
+    EXPECT_FALSE(group_in_balance(stack, {1.0, 4.0}, kUp, mu, 0.0)) << mu;
+  }
 }
 
 // Contacts above the centre, normals at -10 and 190 degrees (160 apart): friction cones of half
