@@ -140,16 +140,19 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
   auto refuse = [](const std::string& what) {
     throw std::invalid_argument("EdmdEngine::restore_state: " + what);
   };
+  auto mismatch = [](const std::string& what) {
+    throw StateMismatch("EdmdEngine::restore_state: " + what);
+  };
   try {
     if (s.at("version").get<int>() != kStateVersion)
-      refuse("state version " + s.at("version").dump() + ", this engine reads version " +
-             std::to_string(kStateVersion));
+      mismatch("state version " + s.at("version").dump() + ", this engine reads version " +
+               std::to_string(kStateVersion));
     // A setting added after the state was saved is read at its default (which keeps the engine
     // that saved it), as restore_checkpoint does for the configuration.
     nlohmann::json saved = EdmdEngine::default_settings();
     saved.merge_patch(s.at("settings"));
     if (saved != settings())
-      refuse("the state was saved with other engine settings: " + s.at("settings").dump());
+      mismatch("the state was saved with other engine settings: " + s.at("settings").dump());
     const nlohmann::json& disks = s.at("disks");
     if (disks.size() != disks_.size())
       refuse("the state has " + std::to_string(disks.size()) + " disks, the scene " +

@@ -88,8 +88,10 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
   const std::string where = (dir / kCheckpointFile).string();
   try {
     if (cp.at("version").get<int>() != kCheckpointVersion)
-      throw SettingsError(where + " has version " + cp.at("version").dump() +
-                          ", this clogsim reads " + std::to_string(kCheckpointVersion));
+      throw CheckpointMismatch(where + " has version " + cp.at("version").dump() +
+                               ", this clogsim reads " + std::to_string(kCheckpointVersion) +
+                               ": continue it with the clogsim that wrote it, or remove the "
+                               "folder to redo the run");
     nlohmann::json recorded = Configuration().registry.to_json();  // see CheckpointMismatch
     recorded["run"].erase("out");
     recorded.merge_patch(cp.at("settings"));
@@ -119,6 +121,10 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     return state;
   } catch (const nlohmann::json::exception& e) {
     throw SettingsError(where + " is incomplete: " + e.what());
+  } catch (const StateMismatch& e) {
+    throw CheckpointMismatch(where + ": " + e.what() +
+                             ": continue it with the clogsim that wrote it, or remove the folder "
+                             "to redo the run");
   } catch (const std::invalid_argument& e) {
     throw SettingsError(where + ": " + e.what());
   }

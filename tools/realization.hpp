@@ -24,10 +24,12 @@ struct RealizationOptions {
 /// The file a run's checkpoint is kept in, inside its folder (removed when the run completes).
 inline constexpr const char* kCheckpointFile = "checkpoint.cbor";
 
-/// The checkpoint of a run folder belongs to other settings than the run's: resuming would mix
-/// two runs, and redoing the run would discard the other one. (A setting that the checkpoint does
-/// not name, one added to clogsim since it was written, counts as its default, as in a config.ini
-/// that does not name it: a new setting's default is the behaviour from before it existed.)
+/// The checkpoint of a run folder belongs to other settings than the run's, or to another version
+/// of clogsim's checkpoint or of the engine's state: resuming would mix two runs, and redoing the
+/// run would discard the other one (a sweep keeps the folder as it is). (A setting that the
+/// checkpoint does not name, one added to clogsim since it was written, counts as its default, as
+/// in a config.ini that does not name it: a new setting's default is the behaviour from before it
+/// existed.)
 class CheckpointMismatch : public SettingsError {
  public:
   using SettingsError::SettingsError;

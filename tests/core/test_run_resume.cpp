@@ -89,6 +89,16 @@ TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
         << e.what();
   }
   EXPECT_EQ(slurp(base / "stopped" / "egress.csv"), egress_cut);
+  // So is one whose engine state has another version (a sweep would have redone the run).
+  test_support::write_changed_checkpoint(cp_file, cp_bytes,
+                                         [](nlohmann::json& cp) { cp["engine"]["version"] = 99; });
+  try {
+    run_command({"--resume", (base / "stopped").string(), "--quiet"});
+    ADD_FAILURE() << "a checkpoint of engine state version 99 was resumed";
+  } catch (const CheckpointMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("state version 99"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slurp(base / "stopped" / "egress.csv"), egress_cut);
   rewrite([](nlohmann::json& s) {
     ASSERT_EQ(s["experiment"].erase("reinjection"), 1u);
     ASSERT_EQ(s["experiment"].erase("reinjection_tries"), 1u);

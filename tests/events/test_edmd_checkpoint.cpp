@@ -112,6 +112,17 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   nlohmann::json wrong = state;
   wrong["version"] = 99;
   EXPECT_NE(refusal(s, set, wrong).find("version 99"), std::string::npos);
+  // Another version or other settings: an intact state of another run (StateMismatch, which a
+  // sweep keeps); a state that does not fit the scene is not.
+  EXPECT_THROW(EdmdEngine(s, set).restore_state(wrong), StateMismatch);
+  EXPECT_THROW(EdmdEngine(s, other).restore_state(state), StateMismatch);
+  try {
+    EdmdEngine(bigger, set).restore_state(state);
+    ADD_FAILURE() << "accepted";
+  } catch (const StateMismatch&) {
+    ADD_FAILURE() << "a state of another scene called a mismatch of version or settings";
+  } catch (const std::invalid_argument&) {
+  }
   // A refused state leaves the engine as it was.
   EdmdEngine fresh(s, set);
   const nlohmann::json before = fresh.save_state();

@@ -26,15 +26,22 @@ inline std::filesystem::path write(const std::filesystem::path& p, const std::st
   return p;
 }
 
-/// Writes to `file` the checkpoint `cbor_bytes` with change(settings) applied to its recorded
-/// settings (the "settings" object of the run's checkpoint, tools/realization.cpp).
+/// Writes to `file` the checkpoint `cbor_bytes` with change(checkpoint) applied.
+template <class Change>
+void write_changed_checkpoint(const std::filesystem::path& file, const std::string& cbor_bytes,
+                              Change change) {
+  nlohmann::json cp = nlohmann::json::from_cbor(cbor_bytes);
+  change(cp);
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
+  write(file, std::string(bytes.begin(), bytes.end()));
+}
+
+/// The same with change(settings) applied to its recorded settings (the "settings" object of the
+/// run's checkpoint, tools/realization.cpp).
 template <class Change>
 void write_checkpoint_with_settings(const std::filesystem::path& file,
                                     const std::string& cbor_bytes, Change change) {
-  nlohmann::json cp = nlohmann::json::from_cbor(cbor_bytes);
-  change(cp["settings"]);
-  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
-  write(file, std::string(bytes.begin(), bytes.end()));
+  write_changed_checkpoint(file, cbor_bytes, [&](nlohmann::json& cp) { change(cp["settings"]); });
 }
 
 }  // namespace clogsim::test_support
