@@ -161,7 +161,11 @@ TEST(Sweep, KilledMidwayAndResumedGivesTheSameResults) {
   const fs::path partial = dir / "killed" / "results.csv";
   while (!(complete() && fs::exists(partial)) && std::chrono::steady_clock::now() < give_up)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the second realization
+  // Killed as soon as the second realization has begun (its folder exists): a fixed wait for
+  // that (300 ms, before) let the second one finish first on a fast enough machine.
+  const fs::path second = dir / "killed" / "runs" / "box2d_r0.4_chi0_1";
+  while (!fs::exists(second) && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   const bool first_done = complete();
   kill(pid, SIGKILL);
   EXPECT_EQ(wait_for(pid), 128 + SIGKILL);
