@@ -419,12 +419,14 @@ std::vector<int> EdmdEngine::advance(double t_end) {
                                 ".");
   std::vector<int> exits;
   double exit_time = geometry::kNever;
-  // A stop request (set_stop_flag) is polled on entry and every 65536 events: advance() then
-  // returns early, at the time of the last event, with every disk consistent there.
+  // A stop request (set_stop_flag) is polled on entry and every 4096 events (a relaxed load,
+  // nothing beside an event; at 65536, a run with edmd.group_balance, whose events are slow, took
+  // seconds to stop): advance() then returns early, at the time of the last event, with every
+  // disk consistent there.
   auto stop_requested = [&] { return stop_ != nullptr && stop_->load(std::memory_order_relaxed); };
   bool stopped = stop_requested();
   for (long long polled = 1; !stopped; ++polled) {
-    if ((polled & 0xFFFF) == 0 && stop_requested()) {
+    if ((polled & 0xFFF) == 0 && stop_requested()) {
       stopped = true;
       break;
     }
