@@ -117,22 +117,20 @@ void EdmdEngine::try_sleep(int i) {
   boost::container::small_vector<int, 256> members;
   for (int j : group)
     if (mark_[j] == stamp_) members.push_back(j);
-  if (settings_.group_balance) {
+  // The joint test: acted on (group_balance: the group stays awake, overloaded carriers wake),
+  // or only counted (audit_balance: the group sleeps as without it).
+  if (settings_.group_balance || settings_.audit_balance) {
     std::vector<int> carriers;
     const Balance b = balance_of(members, carriers);
-    if (b == Balance::kFalling) {
-      ++unbalanced_groups_;
+    if (b != Balance::kStands && settings_.group_balance) {
+      if (b == Balance::kFalling) {
+        ++unbalanced_groups_;
+      } else {
+        ++overloaded_carriers_;
+        wake_cascade(carriers);
+      }
       return;
     }
-    if (b == Balance::kOverloads || b == Balance::kCarriersFall) {
-      ++overloaded_carriers_;
-      wake_cascade(carriers);
-      return;
-    }
-  }
-  if (settings_.audit_balance && !settings_.group_balance) {
-    std::vector<int> carriers;
-    const Balance b = balance_of(members, carriers);
     if (b != Balance::kStands) {
       ++(b == Balance::kFalling     ? audit_falling_
          : b == Balance::kOverloads ? audit_overloading_
