@@ -21,7 +21,8 @@
 namespace clogsim {
 
 /// Engine::restore_state's refusal of an intact state that belongs to another version of the
-/// engine or to other settings (not a damaged one): the run it comes from must not be redone.
+/// engine, to other settings or to another scene (not a damaged one): the run it comes from must
+/// not be redone.
 class StateMismatch : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
@@ -115,8 +116,8 @@ class Engine {
   /// the same results (restore_state); null if this engine cannot do that.
   virtual nlohmann::json save_state() const { return nullptr; }
   /// Replace the state by one from save_state() of an engine built from the same scene and
-  /// settings; throws StateMismatch for a state of another version of the engine or of other
-  /// settings, std::invalid_argument if it does not fit otherwise or the engine cannot restore.
+  /// settings; throws StateMismatch for a state of another version of the engine, other settings
+  /// or another scene, std::invalid_argument for a malformed one or if the engine cannot restore.
   virtual void restore_state(const nlohmann::json& /*state*/) {
     throw std::invalid_argument("the " + name() + " engine cannot continue a saved run");
   }

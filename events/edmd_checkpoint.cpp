@@ -155,19 +155,19 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       mismatch("the state was saved with other engine settings: " + s.at("settings").dump());
     const nlohmann::json& disks = s.at("disks");
     if (disks.size() != disks_.size())
-      refuse("the state has " + std::to_string(disks.size()) + " disks, the scene " +
-             std::to_string(disks_.size()));
+      mismatch("the state has " + std::to_string(disks.size()) + " disks, the scene " +
+               std::to_string(disks_.size()));
     if (s.at("heads").size() != heads_.size() || s.at("wall_live").size() != wall_live_.size() ||
         s.at("corner_live_walls").size() != corners_.size() ||
         s.at("events").size() != static_cast<std::size_t>(queue_.size()))
-      refuse("the state's cell grid, walls or corners are not this scene's");
+      mismatch("the state's cell grid, walls or corners are not this scene's");
     std::vector<Disk> restored = disks_;
     for (std::size_t i = 0; i < restored.size(); ++i) {
       const nlohmann::json& j = disks[i];
       Disk& d = restored[i];
       if (!same_bits(j.at("radius").get<double>(), d.radius) ||
           !same_bits(j.at("mass").get<double>(), d.mass))
-        refuse("disk " + std::to_string(i) + " has another radius or mass than in the scene");
+        mismatch("disk " + std::to_string(i) + " has another radius or mass than in the scene");
       d.pos = vec(j.at("pos"));
       d.vel = vec(j.at("vel"));
       d.t = j.at("t").get<double>();

@@ -77,7 +77,7 @@ nlohmann::json read_checkpoint(const fs::path& dir) {
   try {
     return nlohmann::json::from_cbor(bytes);
   } catch (const nlohmann::json::exception& e) {
-    throw SettingsError(path.string() + " is damaged: " + e.what());
+    throw CheckpointDamaged(path.string() + " is damaged: " + e.what());
   }
 }
 
@@ -113,20 +113,20 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
       std::error_code ec;
       const auto have = fs::file_size(files.back().first, ec);
       if (ec || have < files.back().second)
-        throw SettingsError(files.back().first.string() +
-                            " is shorter than at the checkpoint: cannot resume");
+        throw CheckpointDamaged(files.back().first.string() +
+                                " is shorter than at the checkpoint: cannot resume");
     }
     for (const auto& [file, size] : files)
       fs::resize_file(file, size);  // what was written after the checkpoint is redone
     return state;
   } catch (const nlohmann::json::exception& e) {
-    throw SettingsError(where + " is incomplete: " + e.what());
+    throw CheckpointDamaged(where + " is incomplete: " + e.what());
   } catch (const StateMismatch& e) {
     throw CheckpointMismatch(where + ": " + e.what() +
                              ": continue it with the clogsim that wrote it, or remove the folder "
                              "to redo the run");
   } catch (const std::invalid_argument& e) {
-    throw SettingsError(where + ": " + e.what());
+    throw CheckpointDamaged(where + ": " + e.what());
   }
 }
 

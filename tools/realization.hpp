@@ -35,9 +35,18 @@ class CheckpointMismatch : public SettingsError {
   using SettingsError::SettingsError;
 };
 
+/// The checkpoint of a run folder is damaged (not CBOR, incomplete, malformed, or the files it
+/// names are shorter than it says): the only refusal after which a sweep redoes the run from
+/// scratch. Any other (a mismatch, a file that cannot be opened, a folder that cannot be
+/// written) leaves the folder as it is.
+class CheckpointDamaged : public SettingsError {
+ public:
+  using SettingsError::SettingsError;
+};
+
 /// Throws SettingsError for bad settings (before anything is written but the folder), and with
-/// `resume` for a checkpoint that is missing or damaged; CheckpointMismatch for one of another
-/// configuration.
+/// `resume` for a checkpoint that is missing or cannot be read; CheckpointDamaged for a damaged
+/// one, CheckpointMismatch for one of another configuration.
 nlohmann::json run_realization(const Configuration& config, const std::filesystem::path& dir,
                                const RealizationOptions& options);
 

@@ -440,16 +440,16 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
     RealizationOptions options;
     options.stop = stop;
     // A realization stopped in flight continues from its last checkpoint (edmd runs write one
-    // every simulated second) if it has a usable one; a damaged one is redone from scratch, one
-    // of other settings is an error that leaves the folder as it is.
+    // every simulated second) if it has a usable one; a damaged one is redone from scratch. Any
+    // other refusal (a checkpoint of other settings, of another version or scene, one that cannot
+    // be opened, a folder that cannot be written) is an error that leaves the folder as it is:
+    // it may hold hours of a run.
     options.resume = fs::exists(run / kCheckpointFile);
     nlohmann::json s;
     if (options.resume) {
       try {
         s = run_realization(config, run, options);
-      } catch (const CheckpointMismatch&) {
-        throw;  // hours of another configuration's run: kept for the user to decide
-      } catch (const SettingsError& e) {
+      } catch (const CheckpointDamaged& e) {
         std::fprintf(stderr, "clogsim sweep: %s: cannot resume (%s): redone from scratch\n",
                      item.name.c_str(), e.what());
         options.resume = false;

@@ -344,6 +344,19 @@ TEST(Sweep, EventDrivenRealizationContinuesFromItsCheckpoint) {
                                                [](auto& s) { s["edmd"]["sleep_speed"] = 2e-3; });
   EXPECT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 1);
   EXPECT_EQ(slurp(run / "egress.csv"), egress_cut);
+  // So is one whose engine state has another version or another scene (29 disks): such a sweep
+  // used to delete it and redo the run.
+  for (int k = 0; k < 2; ++k) {
+    test_support::write_changed_checkpoint(run / "checkpoint.cbor", cp_bytes, [&](auto& cp) {
+      if (k == 0)
+        cp["engine"]["version"] = 99;
+      else
+        cp["engine"]["disks"].erase(0);
+    });
+    EXPECT_EQ(run_sweep_item(*plan, item, dir / "stopped", nullptr), 1) << k;
+    EXPECT_EQ(slurp(run / "egress.csv"), egress_cut) << k;
+    EXPECT_TRUE(fs::exists(run / "checkpoint.cbor")) << k;
+  }
   // One that differs only in the other engine's settings (a Box2D default changed since it was
   // written) continues, as run_state lets the realization count as the sweep's.
   test_support::write_checkpoint_with_settings(run / "checkpoint.cbor", cp_bytes,

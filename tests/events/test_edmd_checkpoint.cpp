@@ -112,15 +112,16 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   nlohmann::json wrong = state;
   wrong["version"] = 99;
   EXPECT_NE(refusal(s, set, wrong).find("version 99"), std::string::npos);
-  // Another version or other settings: an intact state of another run (StateMismatch, which a
-  // sweep keeps); a state that does not fit the scene is not.
+  // Another version, other settings or another scene: an intact state of another run
+  // (StateMismatch, which a sweep keeps); a malformed one is not (a sweep redoes that run).
   EXPECT_THROW(EdmdEngine(s, set).restore_state(wrong), StateMismatch);
   EXPECT_THROW(EdmdEngine(s, other).restore_state(state), StateMismatch);
+  EXPECT_THROW(EdmdEngine(bigger, set).restore_state(state), StateMismatch);
   try {
-    EdmdEngine(bigger, set).restore_state(state);
+    EdmdEngine(s, set).restore_state(cut);
     ADD_FAILURE() << "accepted";
   } catch (const StateMismatch&) {
-    ADD_FAILURE() << "a state of another scene called a mismatch of version or settings";
+    ADD_FAILURE() << "a state without its events called a mismatch";
   } catch (const std::invalid_argument&) {
   }
   // A refused state leaves the engine as it was.
