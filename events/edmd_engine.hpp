@@ -227,10 +227,10 @@ class EdmdEngine final : public Engine {
   // edmd.group_balance: sleep groups kept awake because they could not stand as a whole, and
   // because their carriers could not take their load (the carriers woke)
   long long unbalanced_groups_ = 0, overloaded_carriers_ = 0;
-  // edmd.audit_balance: groups that fell asleep though they would fail group_balance's test
-  // (cannot stand as a whole / overload their carriers), their members, and the disk-seconds
-  // those members slept until woken (unbalanced_since_: when each fell asleep so, -1 if not)
-  // (the carriers would not stand even without the group's load)
+  // edmd.audit_balance: groups that fell asleep though group_balance's test would refuse them,
+  // by reason (cannot stand as a whole / overload their carriers / rest on carriers that cannot
+  // stand even alone), their members, and the disk-seconds those members slept until woken
+  // (unbalanced_since_: when each fell asleep so, -1 if not)
   long long audit_falling_ = 0, audit_overloading_ = 0, audit_carriers_fall_ = 0, audit_disks_ = 0;
   double audit_seconds_ = 0.0;
   std::vector<double> unbalanced_since_;
