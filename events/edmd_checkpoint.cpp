@@ -127,7 +127,10 @@ nlohmann::json EdmdEngine::save_state() const {
             {"overloading", audit_overloading_},
             {"carriers_fall", audit_carriers_fall_},
             {"disks", audit_disks_},
-            {"seconds", audit_seconds_}}},
+            {"seconds", audit_seconds_},
+            {"rolling_class", unbalanced_class_},
+            {"rolling_groups", audit_rolling_groups_},
+            {"rolling_seconds", audit_rolling_seconds_}}},
           {"forced_unsupported_frozen",
            {{"since", forced_since_},
             {"seconds", forced_unsupported_seconds_},
@@ -243,6 +246,9 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     std::vector<double> audit_since(disks_.size(), -1.0);
     long long audit_falling = 0, audit_overloading = 0, audit_carriers_fall = 0, audit_disks = 0;
     double audit_seconds = 0.0;
+    std::vector<int> audit_class(disks_.size(), -1);
+    std::array<long long, kRollingClasses> rolling_groups{};
+    std::array<double, kRollingClasses> rolling_seconds{};
     if (s.contains("balance_audit")) {
       const nlohmann::json& a = s.at("balance_audit");
       audit_since = a.at("since").get<std::vector<double>>();
@@ -254,6 +260,18 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       audit_carriers_fall = a.at("carriers_fall").get<long long>();
       audit_disks = a.at("disks").get<long long>();
       audit_seconds = a.at("seconds").get<double>();
+      // (no rolling classes before 2026-12-24's second session: counted from the resumption on)
+      if (a.contains("rolling_class")) {
+        audit_class = a.at("rolling_class").get<std::vector<int>>();
+        rolling_groups = a.at("rolling_groups").get<std::array<long long, kRollingClasses>>();
+        rolling_seconds = a.at("rolling_seconds").get<std::array<double, kRollingClasses>>();
+        if (audit_class.size() != disks_.size())
+          refuse("balance_audit.rolling_class has " + std::to_string(audit_class.size()) +
+                 " entries for " + std::to_string(disks_.size()) + " disks");
+        for (int c : audit_class)
+          if (c < -1 || c >= kRollingClasses)
+            refuse("balance_audit.rolling_class holds " + std::to_string(c));
+      }
     }
 
     // Everything read (a state refused above leaves the engine as it was): now replace it.
@@ -286,6 +304,9 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     audit_carriers_fall_ = audit_carriers_fall;
     audit_disks_ = audit_disks;
     audit_seconds_ = audit_seconds;
+    unbalanced_class_ = std::move(audit_class);
+    audit_rolling_groups_ = rolling_groups;
+    audit_rolling_seconds_ = rolling_seconds;
     forced_since_ = std::move(since);
     forced_unsupported_seconds_ = frozen_seconds;
     forced_unsupported_longest_ = frozen_longest;

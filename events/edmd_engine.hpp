@@ -160,7 +160,9 @@ class EdmdEngine final : public Engine {
   bool supported(int i) const;
   enum class Balance { kStands, kFalling, kOverloads, kCarriersFall };
   Balance balance_of(const boost::container::small_vector<int, 256>& members,
-                     std::vector<int>& carriers) const;
+                     std::vector<int>& carriers, double tilt) const;
+  double balance_tilt() const;
+  int rolling_class(const boost::container::small_vector<int, 256>& members) const;
   void wake_cascade(std::vector<int> sources);
   void wake(int i, std::vector<int>& woken);
   void stall_guard(const Event& ev);
@@ -234,6 +236,13 @@ class EdmdEngine final : public Engine {
   long long audit_falling_ = 0, audit_overloading_ = 0, audit_carriers_fall_ = 0, audit_disks_ = 0;
   double audit_seconds_ = 0.0;
   std::vector<double> unbalanced_since_;
+  // and the same refused groups and disk-seconds by the rolling resistance the group would need to
+  // stand (rolling_class: at most 1e-3, 1e-2, 1e-1, more), with each sleeper's class (-1: none,
+  // or asleep since a checkpoint from before the classes)
+  static constexpr int kRollingClasses = 4;
+  std::array<long long, kRollingClasses> audit_rolling_groups_{};
+  std::array<double, kRollingClasses> audit_rolling_seconds_{};
+  std::vector<int> unbalanced_class_;
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
   double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };

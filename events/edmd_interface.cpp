@@ -139,8 +139,11 @@ nlohmann::json EdmdEngine::counters() const {
   double forced_seconds = forced_unsupported_seconds_;  // plus those still asleep
   double forced_longest = forced_unsupported_longest_;
   double audit_seconds = audit_seconds_;  // plus those still asleep
+  std::array<double, kRollingClasses> rolling_seconds = audit_rolling_seconds_;
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     if (unbalanced_since_[k] >= 0.0) audit_seconds += time_ - unbalanced_since_[k];
+    if (unbalanced_class_[k] >= 0)
+      rolling_seconds[unbalanced_class_[k]] += time_ - unbalanced_since_[k];
     const Disk& d = disks_[k];
     asleep += d.asleep ? 1 : 0;
     if (!d.asleep) kinetic_integral += flight_kinetic_integral(d, time_ - d.t);
@@ -174,6 +177,8 @@ nlohmann::json EdmdEngine::counters() const {
           {"balance_audit_on_falling_carriers_groups", audit_carriers_fall_},
           {"balance_audit_disks", audit_disks_},
           {"balance_audit_seconds", audit_seconds},
+          {"balance_audit_rolling_groups", audit_rolling_groups_},
+          {"balance_audit_rolling_seconds", rolling_seconds},
           {"energy_gains", energy_gains_},
           {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},

@@ -37,6 +37,10 @@ void EdmdSettings::describe(SettingsRegistry& r) {
         "once (true), or when each member is supported on its own (false)");
   r.add("edmd.audit_balance", &audit_balance,
         "count the sleep groups that group_balance's test would refuse, without acting on it");
+  r.add("edmd.balance_rolling", &balance_rolling, "1",
+        "rolling resistance (torque / (R N)) the joint test of group_balance and audit_balance "
+        "grants a sleep group (0: the support_angle tolerance only)",
+        {0.0, 1.0, false, false});
   r.add("edmd.tc", &tc, "s",
         "TC model: a collision is elastic if either disk collided less than tc ago (0: off)",
         {0.0, kInf, false, true});
@@ -75,6 +79,7 @@ void EdmdSettings::validate_settings() const {
   finite(contact_gap, "contact_gap");
   finite(support_angle, "support_angle");
   finite(tc, "tc");
+  finite(balance_rolling, "balance_rolling");
   finite(tc_speed, "tc_speed");
   finite(lift_speed, "lift_speed");
   finite(cell_factor, "cell_factor");

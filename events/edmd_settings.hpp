@@ -68,6 +68,12 @@ struct EdmdSettings {
   /// "balance_audit_*"). The events are the same as without it.
   bool audit_balance = false;
 
+  /// [1] The joint test of group_balance and audit_balance holds a disk's torques to
+  /// |sum T| <= tol sum N over its contacts, tol = max(tan(support_angle), balance_rolling): a
+  /// rolling resistance of up to balance_rolling R N granted to a group while it falls asleep (not
+  /// to the dynamics). 0: the support_angle tolerance only, as for a single contact.
+  double balance_rolling = 0.0;
+
   /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
   /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked
   /// packing (gap / speed ~ 1e-9 m / 1e-3 m/s), or the packing cannot cool.

@@ -87,6 +87,7 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
   mark_.assign(n, 0);
   forced_since_.assign(n, -1.0);
   unbalanced_since_.assign(n, -1.0);
+  unbalanced_class_.assign(n, -1);
   for (int i = 0; i < n; ++i) {
     const DiskProperties& p = scene.disks[i];
     const DiskState& s = scene.initial[i];

@@ -121,7 +121,7 @@ void EdmdEngine::try_sleep(int i) {
   // or only counted (audit_balance: the group sleeps as without it).
   if (settings_.group_balance || settings_.audit_balance) {
     std::vector<int> carriers;
-    const Balance b = balance_of(members, carriers);
+    const Balance b = balance_of(members, carriers, balance_tilt());
     if (b != Balance::kStands && settings_.group_balance) {
       if (b == Balance::kFalling) {
         ++unbalanced_groups_;
@@ -136,7 +136,12 @@ void EdmdEngine::try_sleep(int i) {
          : b == Balance::kOverloads ? audit_overloading_
                                     : audit_carriers_fall_);
       audit_disks_ += static_cast<long long>(members.size());
-      for (int j : members) unbalanced_since_[j] = time_;
+      const int rolling = rolling_class(members);
+      ++audit_rolling_groups_[rolling];
+      for (int j : members) {
+        unbalanced_since_[j] = time_;
+        unbalanced_class_[j] = rolling;
+      }
     }
   }
   for (int j : members) fall_asleep(j);
@@ -239,7 +244,7 @@ bool EdmdEngine::supported(int i) const {
 // asked again. The tolerance of the single-contact test (support_angle) holds at any load and
 // friction (group_statics.hpp), so a lone member that passed supported() passes the first test.
 EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<int, 256>& members,
-                                           std::vector<int>& carriers) const {
+                                           std::vector<int>& carriers, double tilt) const {
   carriers.clear();
   boost::container::small_vector<int, 256> sorted(members.begin(), members.end());
   std::sort(sorted.begin(), sorted.end());
@@ -292,7 +297,7 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
   for (int a = 0; a < m; ++a) weight[a] = disks_[sorted[a]].mass;
   for (std::size_t k = 0; k < carriers.size(); ++k) weight[m + k] = disks_[carriers[k]].mass;
   const Vec2 up = -gravity_.normalized();
-  const double mu = material_.friction, tilt = std::tan(settings_.support_angle);
+  const double mu = material_.friction;
   // The first test: the members' contacts, carriers immovable.
   std::vector<StaticContact> on_fixed = contacts;
   for (StaticContact& c : on_fixed)
@@ -319,6 +324,24 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
                                                                        : Balance::kCarriersFall;
 }
 
+// The torque tolerance of the joint test (edmd.balance_rolling).
+double EdmdEngine::balance_tilt() const {
+  return std::max(std::tan(settings_.support_angle), settings_.balance_rolling);
+}
+
+// edmd.audit_balance: how far from standing is a group the joint test refuses? The relaxed torque
+// balance |sum T| <= tilt sum N of each disk is a rolling resistance: torques up to tilt R N. The
+// class is the first of 1e-3, 1e-2, 1e-1 at which the group and its carriers would stand with that
+// tilt (0, 1, 2), or 3 if none. (Standing only grows with tilt, and below mu = tan of the friction
+// angle the cones are unchanged; a tilt at most tan(support_angle) was refused already.)
+int EdmdEngine::rolling_class(const boost::container::small_vector<int, 256>& members) const {
+  std::vector<int> carriers;
+  double tilt = 1e-3;
+  for (int k = 0; k + 1 < kRollingClasses; ++k, tilt *= 10.0)
+    if (tilt > balance_tilt() && balance_of(members, carriers, tilt) == Balance::kStands) return k;
+  return kRollingClasses - 1;
+}
+
 void EdmdEngine::wake(int i, std::vector<int>& woken) {
   Disk& d = disks_[i];
   if (!d.asleep) return;
@@ -335,7 +358,10 @@ void EdmdEngine::wake(int i, std::vector<int>& woken) {
   }
   if (unbalanced_since_[i] >= 0.0) {
     audit_seconds_ += time_ - unbalanced_since_[i];
+    if (unbalanced_class_[i] >= 0)
+      audit_rolling_seconds_[unbalanced_class_[i]] += time_ - unbalanced_since_[i];
     unbalanced_since_[i] = -1.0;
+    unbalanced_class_[i] = -1;
   }
   woken.push_back(i);
 }

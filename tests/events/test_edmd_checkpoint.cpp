@@ -141,8 +141,9 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   }
 }
 
-// A checkpoint written before the energy audit existed (no "energy_audit"), or before the time of
-// unsupported forced sleepers was counted (no "forced_unsupported_frozen"), is continued, with
+// A checkpoint written before the energy audit existed (no "energy_audit"), before the time of
+// unsupported forced sleepers was counted (no "forced_unsupported_frozen"), or before the balance
+// audit's rolling classes, is continued, with
 // those counting from the resumption; the events are the same.
 TEST(EdmdCheckpoint, StateFromBeforeTheEnergyAuditIsContinued) {
   const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
@@ -154,6 +155,10 @@ TEST(EdmdCheckpoint, StateFromBeforeTheEnergyAuditIsContinued) {
   old.erase("energy_audit");
   ASSERT_TRUE(old.contains("forced_unsupported_frozen"));
   old.erase("forced_unsupported_frozen");
+  for (const char* key : {"rolling_class", "rolling_groups", "rolling_seconds"}) {
+    ASSERT_TRUE(old.at("balance_audit").contains(key)) << key;
+    old.at("balance_audit").erase(key);  // (the balance audit's classes, from 2026-12-24 on)
+  }
   EdmdEngine resumed(s, set);
   resumed.restore_state(old);
   EXPECT_EQ(resumed.counters()["energy_gains"].get<long long>(), 0);

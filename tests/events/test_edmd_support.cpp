@@ -141,6 +141,30 @@ TEST(EdmdSupport, AGroupThatCannotStandAsAWholeStaysAwakeIfAsked) {
   }
 }
 
+// edmd.balance_rolling grants the joint test a rolling resistance: the pair stands with one of
+// 0.0362 or more (test_group_statics.cpp), so with 0.037 it falls asleep at once as with the
+// defaults, and with 0.035 it comes apart as with the joint test alone.
+TEST(EdmdSupport, TheJointTestWithRollingResistanceHoldsThePairFromItsThreshold) {
+  for (double rolling : {0.035, 0.037}) {
+    EdmdSettings set;
+    set.group_balance = true;
+    set.balance_rolling = rolling;
+    set.validate = true;
+    EdmdEngine eng(leaning_pair(), set);
+    const double y1 = eng.state(1).position.y();
+    eng.advance(1.0);
+    const auto c = eng.counters();
+    if (rolling > 0.0362) {
+      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
+      EXPECT_NEAR(eng.state(1).position.y(), y1, 1e-6);
+      EXPECT_EQ(c["unbalanced_groups"].get<long long>(), 0);
+    } else {
+      EXPECT_GT(c["unbalanced_groups"].get<long long>(), 0);
+      EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
+    }
+  }
+}
+
 // The same pair with disk 1 dropped from 1e-5 R above its place: disk 0 lands first and falls
 // asleep alone (it stands on the floor); disk 1 lands on it at 3.6 mm/s (below wake_speed: disk 0
 // is immovable to it) and could sleep on it and the wall, but disk 0 cannot take that load
@@ -190,6 +214,14 @@ TEST(EdmdSupport, TheBalanceAuditCountsWithoutActing) {
     const double seconds = cb["balance_audit_seconds"].get<double>();
     EXPECT_GT(seconds, (dropped ? 1 : 2) * 0.99) << drop;
     EXPECT_LE(seconds, (dropped ? 1 : 2) * 1.0) << drop;
+    // Both groups would stand with a rolling resistance of 0.0362 (test_group_statics.cpp: the
+    // same three contacts, the carrier of the dropped pair included): the class 1e-2 to 1e-1.
+    const std::vector<long long> groups{0, 0, 1, 0};
+    EXPECT_EQ(cb["balance_audit_rolling_groups"].get<std::vector<long long>>(), groups) << drop;
+    const auto by_class = cb["balance_audit_rolling_seconds"].get<std::vector<double>>();
+    ASSERT_EQ(by_class.size(), 4u);
+    EXPECT_EQ(by_class[2], seconds) << drop;
+    EXPECT_EQ(by_class[0] + by_class[1] + by_class[3], 0.0) << drop;
   }
 }
 

@@ -85,6 +85,10 @@ TEST(GroupStatics, TwoDisksThatStandAloneButNotTogether) {
   swapped[1] = {0, 1, -at_degrees(60.0)};
   EXPECT_FALSE(group_in_balance(swapped, weight, kUp, 0.99, 0.0));
   EXPECT_TRUE(group_in_balance(swapped, weight, kUp, 1.01, 0.0));
+  // A rolling resistance (the torque tolerance tilt) holds it too: at mu = 0.5 from tilt = 0.03620
+  // on (bisection with scipy's linprog, HiGHS), the class 1e-2 to 1e-1 of the balance audit.
+  EXPECT_FALSE(group_in_balance(pair, weight, kUp, 0.5, 0.0358));
+  EXPECT_TRUE(group_in_balance(pair, weight, kUp, 0.5, 0.0366));
 }
 
 TEST(GroupStatics, BadInputIsRefused) {
