@@ -131,6 +131,7 @@ nlohmann::json EdmdEngine::save_state() const {
             {"rolling_class", unbalanced_class_},
             {"rolling_groups", audit_rolling_groups_},
             {"rolling_seconds", audit_rolling_seconds_}}},
+          {"sleep_retry_at", retry_at_},
           {"forced_unsupported_frozen",
            {{"since", forced_since_},
             {"seconds", forced_unsupported_seconds_},
@@ -247,6 +248,14 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     long long audit_falling = 0, audit_overloading = 0, audit_carriers_fall = 0, audit_disks = 0;
     double audit_seconds = 0.0;
     std::vector<int> audit_class(disks_.size(), -1);
+    // (none before edmd.sleep_retry: no wait pending)
+    std::vector<double> retry_at(disks_.size(), 0.0);
+    if (s.contains("sleep_retry_at")) {
+      retry_at = s.at("sleep_retry_at").get<std::vector<double>>();
+      if (retry_at.size() != disks_.size())
+        refuse("sleep_retry_at has " + std::to_string(retry_at.size()) + " entries for " +
+               std::to_string(disks_.size()) + " disks");
+    }
     std::array<long long, kRollingClasses> rolling_groups{};
     std::array<double, kRollingClasses> rolling_seconds{};
     if (s.contains("balance_audit")) {
@@ -305,6 +314,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     audit_disks_ = audit_disks;
     audit_seconds_ = audit_seconds;
     unbalanced_class_ = std::move(audit_class);
+    retry_at_ = std::move(retry_at);
     audit_rolling_groups_ = rolling_groups;
     audit_rolling_seconds_ = rolling_seconds;
     forced_since_ = std::move(since);

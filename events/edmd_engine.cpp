@@ -45,10 +45,10 @@
 //    ignores loads from above, and a group's members are tested one by one (each may lean on
 //    another with forces of its own choosing: over half of the groups that sleep could not stand
 //    as a whole, validation/paper/edmd-sweep-v2/README.md, "The wedge rule"). edmd.group_balance
-//    = true (default false, the sweeps' engine) adds the joint test: the group sleeps only if no
-//    moving awake disk touches it, one set of forces holds all its members at once, and the
-//    sleepers it touches can take its load on their own supports (else they wake); a linear
-//    feasibility problem solved by GLPK (group_statics.hpp). An awake disk hitting
+//    = true (default false, the sweeps' engine) adds the joint test: the group sleeps only if one
+//    set of forces holds all its members at once under the weight of the awake disks touching
+//    it, and the sleeping pile under it can take that load (else the sleepers it touches wake);
+//    linear feasibility problems solved by GLPK (group_statics.hpp). An awake disk hitting
 //    a sleeper with normal speed below wake_speed sees an immovable body (inv_mass = inv_inertia =
 //    0); above it the sleeper wakes and the collision is ordinary. When a disk wakes or is moved by
 //    place_disk, every sleeper touching it that is no longer statically supported by walls, corners

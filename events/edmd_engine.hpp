@@ -160,9 +160,11 @@ class EdmdEngine final : public Engine {
   bool supported(int i) const;
   enum class Balance { kStands, kFalling, kOverloads, kCarriersFall };
   Balance balance_of(const boost::container::small_vector<int, 256>& members,
+                     const boost::container::small_vector<int, 16>& riders,
                      std::vector<int>& carriers, double tilt) const;
   double balance_tilt() const;
-  int rolling_class(const boost::container::small_vector<int, 256>& members) const;
+  int rolling_class(const boost::container::small_vector<int, 256>& members,
+                    const boost::container::small_vector<int, 16>& riders) const;
   void wake_cascade(std::vector<int> sources);
   void wake(int i, std::vector<int>& woken);
   void stall_guard(const Event& ev);
@@ -227,12 +229,13 @@ class EdmdEngine final : public Engine {
   double forced_unsupported_seconds_ = 0.0, forced_unsupported_longest_ = 0.0;
   long long forced_until_kick_ = 0, forced_unsupported_at_kick_ = 0;
   // edmd.group_balance: sleep groups kept awake because they could not stand as a whole, and
-  // because their carriers could not take their load (the carriers woke)
+  // because the sleeping pile under them could not take their load (their carriers, the
+  // sleepers they touch, woke)
   long long unbalanced_groups_ = 0, overloaded_carriers_ = 0;
   // edmd.audit_balance: groups that fell asleep though group_balance's test would refuse them,
-  // by reason (cannot stand as a whole / overload their carriers / rest on carriers that cannot
-  // stand even alone), their members, and the disk-seconds those members slept until woken
-  // (unbalanced_since_: when each fell asleep so, -1 if not)
+  // by reason (cannot stand as a whole / overload the sleeping pile under them / rest on a pile
+  // that cannot stand even without them), their members, and the disk-seconds those members slept
+  // until woken (unbalanced_since_: when each fell asleep so, -1 if not)
   long long audit_falling_ = 0, audit_overloading_ = 0, audit_carriers_fall_ = 0, audit_disks_ = 0;
   double audit_seconds_ = 0.0;
   std::vector<double> unbalanced_since_;
@@ -243,6 +246,9 @@ class EdmdEngine final : public Engine {
   std::array<long long, kRollingClasses> audit_rolling_groups_{};
   std::array<double, kRollingClasses> audit_rolling_seconds_{};
   std::vector<int> unbalanced_class_;
+  // edmd.sleep_retry: the time before which each disk does not try to sleep again (a group it was
+  // in was refused by group_balance; 0 if none)
+  std::vector<double> retry_at_;
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
   double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };

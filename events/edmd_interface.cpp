@@ -134,7 +134,7 @@ nlohmann::json EdmdEngine::counters() const {
     events[to_string(static_cast<EventKind>(k))] = executed_[k];
     total += executed_[k];
   }
-  long long asleep = 0;
+  long long asleep = 0, forced_asleep = 0;
   double kinetic_integral = kinetic_integral_;  // plus the flights not yet streamed to time()
   double forced_seconds = forced_unsupported_seconds_;  // plus those still asleep
   double forced_longest = forced_unsupported_longest_;
@@ -148,6 +148,7 @@ nlohmann::json EdmdEngine::counters() const {
     asleep += d.asleep ? 1 : 0;
     if (!d.asleep) kinetic_integral += flight_kinetic_integral(d, time_ - d.t);
     if (forced_since_[k] >= 0.0) {
+      ++forced_asleep;
       forced_seconds += time_ - forced_since_[k];
       forced_longest = std::max(forced_longest, time_ - forced_since_[k]);
     }
@@ -167,6 +168,7 @@ nlohmann::json EdmdEngine::counters() const {
           {"forced_sleeps", forced_sleeps_},
           {"forced_sleeps_unsupported", forced_unsupported_},
           {"forced_sleeps_unsupported_seconds", forced_seconds},
+          {"forced_sleeps_unsupported_asleep_now", forced_asleep},
           {"forced_sleeps_unsupported_longest", forced_longest},
           {"forced_sleeps_unsupported_until_kick", forced_until_kick_},
           {"forced_sleeps_unsupported_at_kick", forced_unsupported_at_kick_},

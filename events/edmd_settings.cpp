@@ -41,6 +41,10 @@ void EdmdSettings::describe(SettingsRegistry& r) {
         "rolling resistance (torque / (R N)) the joint test of group_balance and audit_balance "
         "grants a sleep group (0: the support_angle tolerance only)",
         {0.0, 1.0, false, false});
+  r.add("edmd.sleep_retry", &sleep_retry, "s",
+        "with group_balance: the members of a refused group do not start a group again for this "
+        "long (0: at every slow collision)",
+        {0.0, kInf, false, true});
   r.add("edmd.tc", &tc, "s",
         "TC model: a collision is elastic if either disk collided less than tc ago (0: off)",
         {0.0, kInf, false, true});
@@ -80,6 +84,7 @@ void EdmdSettings::validate_settings() const {
   finite(support_angle, "support_angle");
   finite(tc, "tc");
   finite(balance_rolling, "balance_rolling");
+  finite(sleep_retry, "sleep_retry");
   finite(tc_speed, "tc_speed");
   finite(lift_speed, "lift_speed");
   finite(cell_factor, "cell_factor");

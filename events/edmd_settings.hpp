@@ -52,20 +52,21 @@ struct EdmdSettings {
 
   /// false: a sleep group falls asleep when each member, tested on its own, is supported by walls,
   /// corners, sleepers and the other members (each free to lean on another with forces of its own
-  /// choosing), and a sleeper carries any load. true, three more conditions (edmd_sleep.cpp):
-  /// no awake disk that is not slow touches the group (it may be resting on it between hops); the
-  /// group stands as a whole, one set of contact forces inside the Coulomb cones balancing every
-  /// member's weight and torque at once (group_statics.hpp, a linear feasibility problem); and the
-  /// sleepers it touches can take its load, each on its own walls and sleepers (if not, they wake).
-  /// Sound on small scenes, but a dense pile then does not fall asleep (some disk touching it is
-  /// always between two hops): not affordable for the experiment (measured in
-  /// validation/paper/edmd-sweep-v2/README.md, "The joint test").
+  /// choosing), and a sleeper carries any load. true, two more conditions (edmd_sleep.cpp,
+  /// balance_of): the group, with the weight of every awake disk touching it (its riders), stands
+  /// as a whole, one set of contact forces inside the Coulomb cones balancing every body's weight
+  /// and torque at once (group_statics.hpp, a linear feasibility problem); and the sleeping pile
+  /// it would join (the sleepers it touches and every sleeper connected to them) still stands
+  /// under that load (if not, the sleepers it touches wake). Refused groups wait sleep_retry.
+  /// Sound on small scenes; its cost and what it leaves are measured in
+  /// validation/paper/edmd-sweep-v2/README.md, "The joint test".
   bool group_balance = false;
 
   /// With group_balance = false: give every group that falls asleep group_balance's two static
-  /// tests (does it stand as a whole; can its carriers take its load) without acting on them, and
-  /// count the groups that fail and the disk-seconds their members sleep until woken (counters
-  /// "balance_audit_*"). The events are the same as without it.
+  /// tests (does it stand as a whole with its riders; does the sleeping pile under it take the
+  /// load) without acting on them, and count the groups that fail and the disk-seconds their
+  /// members sleep until woken (counters "balance_audit_*"). The events are the same as without
+  /// it.
   bool audit_balance = false;
 
   /// [1] The joint test of group_balance and audit_balance holds a disk's torques to
@@ -73,6 +74,13 @@ struct EdmdSettings {
   /// rolling resistance of up to balance_rolling R N granted to a group while it falls asleep (not
   /// to the dynamics). 0: the support_angle tolerance only, as for a single contact.
   double balance_rolling = 0.0;
+
+  /// [s] With group_balance: the members of a group it refuses do not start a group again for
+  /// this long (otherwise each of their slow collisions rebuilds and retests the same group: the
+  /// cost of the joint test on a pile). 0: no wait. Only delays sleep. (Making every disk the
+  /// refused group's search reached wait too was measured worse: 5.7 times the events to
+  /// t = 4 s on validation/paper/edmd-sweep-v2/pile-120.json.)
+  double sleep_retry = 1e-3;
 
   /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
   /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked

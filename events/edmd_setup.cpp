@@ -88,6 +88,7 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
   forced_since_.assign(n, -1.0);
   unbalanced_since_.assign(n, -1.0);
   unbalanced_class_.assign(n, -1);
+  retry_at_.assign(n, 0.0);
   for (int i = 0; i < n; ++i) {
     const DiskProperties& p = scene.disks[i];
     const DiskState& s = scene.initial[i];

@@ -68,6 +68,7 @@ void EdmdEngine::try_sleep(int i) {
   const bool lifted = lift_disk_ == i;
   lift_disk_ = -1;
   if (d0.asleep || !sleeping_on()) return;
+  if (time_ < retry_at_[i]) return;  // (edmd.sleep_retry, after a refusal by group_balance)
   const Vec2 own = lifted ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
   if (!(own.norm() < settings_.sleep_speed &&
         std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
@@ -75,7 +76,6 @@ void EdmdEngine::try_sleep(int i) {
   ++stamp_;
   boost::container::small_vector<int, 256> group{i};  // (no allocation up to 256 disks)
   mark_[i] = stamp_;
-  bool pushed = false;
   for (std::size_t k = 0; k < group.size(); ++k) {
     // Once i's own neighbours are in, i can be tested: it is supported by exactly the members it
     // touches, all of which are in (the ones further out only matter to them), and the pruning
@@ -85,11 +85,6 @@ void EdmdEngine::try_sleep(int i) {
     const Vec2 p = position_at(d, time_);
     for_neighbour_disks(d.cell, [&](int j) {
       const Disk& o = disks_[j];
-      // edmd.group_balance: a moving disk that touches the group may be resting on it (between
-      // two of its hops): the group waits. (Before the size cap: a full group is touched too.)
-      if (settings_.group_balance && mark_[j] != stamp_ && !o.asleep && !slow(o) &&
-          touching(d, p, o))
-        pushed = true;
       if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
       if (mark_[j] == stamp_ || o.asleep || !slow(o)) return;  // (i itself is marked)
       if (touching(d, p, o)) {
@@ -97,7 +92,6 @@ void EdmdEngine::try_sleep(int i) {
         group.push_back(j);
       }
     });
-    if (pushed) return;
   }
   // Iterated removal of the unsupported members. Support only shrinks as members leave, so what
   // remains does not depend on the order: each member is tested once, and again only when a
@@ -120,9 +114,23 @@ void EdmdEngine::try_sleep(int i) {
   // The joint test: acted on (group_balance: the group stays awake, overloaded carriers wake),
   // or only counted (audit_balance: the group sleeps as without it).
   if (settings_.group_balance || settings_.audit_balance) {
+    // Every awake disk touching a member rests its weight on the group in the test (its riders):
+    // one left out for not being slow may be resting on it between two hops, one pruned above for
+    // not being supported still presses on it.
+    boost::container::small_vector<int, 16> riders;
+    for (int j : members) {
+      const Disk& d = disks_[j];
+      const Vec2 p = position_at(d, time_);
+      for_neighbour_disks(d.cell, [&](int k) {
+        if (mark_[k] != stamp_ && !disks_[k].asleep && touching(d, p, disks_[k]) &&
+            std::find(riders.begin(), riders.end(), k) == riders.end())
+          riders.push_back(k);
+      });
+    }
     std::vector<int> carriers;
-    const Balance b = balance_of(members, carriers, balance_tilt());
+    const Balance b = balance_of(members, riders, carriers, balance_tilt());
     if (b != Balance::kStands && settings_.group_balance) {
+      for (int j : members) retry_at_[j] = time_ + settings_.sleep_retry;
       if (b == Balance::kFalling) {
         ++unbalanced_groups_;
       } else {
@@ -136,7 +144,7 @@ void EdmdEngine::try_sleep(int i) {
          : b == Balance::kOverloads ? audit_overloading_
                                     : audit_carriers_fall_);
       audit_disks_ += static_cast<long long>(members.size());
-      const int rolling = rolling_class(members);
+      const int rolling = rolling_class(members, riders);
       ++audit_rolling_groups_[rolling];
       for (int j : members) {
         unbalanced_since_[j] = time_;
@@ -233,31 +241,40 @@ bool EdmdEngine::supported(int i) const {
   return false;
 }
 
-// edmd.group_balance: do the members (marked, mark_ == stamp_) stand as a whole on walls,
-// corners, sleepers and each other, and can the sleepers they touch (the carriers) take their
-// load? Contacts are those supported() sees, each pair once. First test: the carriers immovable
-// (as every sleeper is to an awake disk); if the members cannot stand so, they are falling.
-// Second test: the carriers movable too, each on its own walls, corners and the other sleepers
-// (immovable): if that fails, the members' load would move their carriers (kOverloads), unless
-// the carriers cannot stand even alone (kCarriersFall: a forced sleeper, say); either way they are
-// in `carriers`, and group_balance wakes them. One layer only: what the carriers rest on is not
-// asked again. The tolerance of the single-contact test (support_angle) holds at any load and
-// friction (group_statics.hpp), so a lone member that passed supported() passes the first test.
+// edmd.group_balance: do the members (marked, mark_ == stamp_) and their riders (the awake disks
+// touching them) stand on walls, corners, sleepers and each other, and can the sleepers under
+// them take their load? Contacts are those supported() sees, each pair once; a rider's contact
+// with an awake disk outside the group counts as immovable (that disk carries its own share: the
+// group answers for what rests on it, not for its neighbours). First test: every sleeper
+// immovable (as it is to an awake disk); if the bodies cannot stand so, they are falling. Second
+// test: the sleepers they touch (the carriers) and every sleeper connected to those by contacts
+// (the sleeping pile they would join) movable too, on walls and corners: if the whole cannot
+// stand, the load would move it (kOverloads), unless that pile cannot stand even without the
+// group (kCarriersFall: a forced sleeper, say); either way the carriers are in `carriers`, and
+// group_balance wakes them. So each sleep keeps the sleeping pile, with the loads of the awake
+// disks resting on the group, in joint equilibrium. The tolerance of the single-contact test
+// (support_angle) holds at any load and friction (group_statics.hpp), so a lone member that
+// passed supported() and carries nothing passes the first test.
 EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<int, 256>& members,
+                                           const boost::container::small_vector<int, 16>& riders,
                                            std::vector<int>& carriers, double tilt) const {
   carriers.clear();
-  boost::container::small_vector<int, 256> sorted(members.begin(), members.end());
-  std::sort(sorted.begin(), sorted.end());
-  const int m = static_cast<int>(sorted.size());
-  auto member_index = [&](int id) {
-    return static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), id) - sorted.begin());
+  // Bodies 0 .. m - 1: the members, then the riders; then the carriers, then the rest of the
+  // sleeping pile (`held`, carriers first). slot[id]: the index of disk id, -1 if none yet.
+  std::vector<int> slot(disks_.size(), -1);
+  std::vector<int> bodies(members.begin(), members.end());
+  bodies.insert(bodies.end(), riders.begin(), riders.end());
+  const int m = static_cast<int>(bodies.size());
+  for (int a = 0; a < m; ++a) slot[bodies[a]] = a;
+  std::vector<int> held;
+  auto held_index = [&](int id) {
+    if (slot[id] < 0) {
+      slot[id] = m + static_cast<int>(held.size());
+      held.push_back(id);
+    }
+    return slot[id];
   };
-  auto carrier_index = [&](int id) {  // (few carriers: a linear search)
-    for (std::size_t k = 0; k < carriers.size(); ++k)
-      if (carriers[k] == id) return m + static_cast<int>(k);
-    return -1;
-  };
-  // Contacts of body `a` (index ia) with walls and with the disks `other` accepts, which returns
+  // Contacts of disk `a` (index ia) with walls and with the disks `other` accepts, which returns
   // the partner's index (-1: immovable) or skips it (-2).
   std::vector<StaticContact> contacts;
   auto contacts_of = [&](int a, int ia, auto other) {
@@ -283,45 +300,44 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
     });
   };
   for (int a = 0; a < m; ++a)
-    contacts_of(sorted[a], a, [&](int j) {
-      if (mark_[j] == stamp_) return j > sorted[a] ? member_index(j) : -2;  // each pair once
-      if (!disks_[j].asleep) return -2;
-      int k = carrier_index(j);
-      if (k < 0) {
-        carriers.push_back(j);
-        k = m + static_cast<int>(carriers.size()) - 1;
-      }
-      return k;
+    contacts_of(bodies[a], a, [&](int j) {
+      if (disks_[j].asleep) return held_index(j);
+      if (slot[j] < 0) return -1;         // an awake disk outside the group
+      return slot[j] > a ? slot[j] : -2;  // each pair once
     });
-  std::vector<double> weight(m + carriers.size());
-  for (int a = 0; a < m; ++a) weight[a] = disks_[sorted[a]].mass;
-  for (std::size_t k = 0; k < carriers.size(); ++k) weight[m + k] = disks_[carriers[k]].mass;
+  carriers = held;
+  std::vector<double> weight(m);
+  for (int a = 0; a < m; ++a) weight[a] = disks_[bodies[a]].mass;
   const Vec2 up = -gravity_.normalized();
   const double mu = material_.friction;
-  // The first test: the members' contacts, carriers immovable.
+  // The first test: the bodies' contacts, every sleeper immovable.
   std::vector<StaticContact> on_fixed = contacts;
   for (StaticContact& c : on_fixed)
     if (c.b >= m) c.b = -1;
-  const std::vector<double> members_only(weight.begin(), weight.begin() + m);
-  if (!group_in_balance(on_fixed, members_only, up, mu, tilt)) return Balance::kFalling;
-  if (carriers.empty()) return Balance::kStands;
-  for (std::size_t k = 0; k < carriers.size(); ++k)
-    contacts_of(carriers[k], m + static_cast<int>(k), [&](int j) {
-      if (mark_[j] == stamp_ || !disks_[j].asleep) return -2;  // members: counted above
-      const int ib = carrier_index(j);
-      if (ib >= 0) return j > carriers[k] ? ib : -2;
-      return -1;
+  if (!group_in_balance(on_fixed, weight, up, mu, tilt)) return Balance::kFalling;
+  if (held.empty()) return Balance::kStands;
+  // The sleeping pile under them, breadth first from the carriers (held grows as it goes).
+  const std::size_t first_pile_contact = contacts.size();
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    const int id = held[k];
+    const int ik = m + static_cast<int>(k);
+    contacts_of(id, ik, [&](int j) {
+      if (!disks_[j].asleep) return -2;  // the bodies: counted above; other awake disks: no load
+      const int ib = held_index(j);
+      return ib > ik ? ib : -2;  // each pair once (the earlier one has pushed it)
     });
+  }
+  for (int id : held) weight.push_back(disks_[id].mass);
   if (group_in_balance(contacts, weight, up, mu, tilt)) return Balance::kStands;
-  // Refused: by the members' load, or would the carriers not stand even without it (a forced
-  // sleeper, say)? The carriers alone, renumbered from 0.
-  std::vector<StaticContact> carriers_only;
-  for (const StaticContact& c : contacts)
-    if (c.a >= m && (c.b < 0 || c.b >= m))
-      carriers_only.push_back({c.a - m, c.b < 0 ? -1 : c.b - m, c.normal});
-  const std::vector<double> carrier_weight(weight.begin() + m, weight.end());
-  return group_in_balance(carriers_only, carrier_weight, up, mu, tilt) ? Balance::kOverloads
-                                                                       : Balance::kCarriersFall;
+  // Refused: by the load, or would the pile not stand even without it? The pile alone, renumbered
+  // from 0.
+  std::vector<StaticContact> pile_only;
+  for (std::size_t c = first_pile_contact; c < contacts.size(); ++c)
+    pile_only.push_back(
+        {contacts[c].a - m, contacts[c].b < 0 ? -1 : contacts[c].b - m, contacts[c].normal});
+  const std::vector<double> pile_weight(weight.begin() + m, weight.end());
+  return group_in_balance(pile_only, pile_weight, up, mu, tilt) ? Balance::kOverloads
+                                                                : Balance::kCarriersFall;
 }
 
 // The torque tolerance of the joint test (edmd.balance_rolling).
@@ -331,14 +347,16 @@ double EdmdEngine::balance_tilt() const {
 
 // edmd.audit_balance: how far from standing is a group the joint test refuses? The relaxed torque
 // balance |sum T| <= tilt sum N of each disk is a rolling resistance: torques up to tilt R N. The
-// class is the first of 1e-3, 1e-2, 1e-1 at which the group and its carriers would stand with that
-// tilt (0, 1, 2), or 3 if none. (Standing only grows with tilt, and below mu = tan of the friction
-// angle the cones are unchanged; a tilt at most tan(support_angle) was refused already.)
-int EdmdEngine::rolling_class(const boost::container::small_vector<int, 256>& members) const {
+// class is the first of 1e-3, 1e-2, 1e-1 at which the group and the pile under it would stand with
+// that tilt (0, 1, 2), or 3 if none. (Standing only grows with tilt, and below mu = tan of the
+// friction angle the cones are unchanged; a tilt at most tan(support_angle) was refused already.)
+int EdmdEngine::rolling_class(const boost::container::small_vector<int, 256>& members,
+                              const boost::container::small_vector<int, 16>& riders) const {
   std::vector<int> carriers;
   double tilt = 1e-3;
   for (int k = 0; k + 1 < kRollingClasses; ++k, tilt *= 10.0)
-    if (tilt > balance_tilt() && balance_of(members, carriers, tilt) == Balance::kStands) return k;
+    if (tilt > balance_tilt() && balance_of(members, riders, carriers, tilt) == Balance::kStands)
+      return k;
   return kRollingClasses - 1;
 }
 

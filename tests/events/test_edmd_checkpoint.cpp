@@ -42,16 +42,23 @@ std::unique_ptr<EdmdEngine> run(const Scene& s, const EdmdSettings& set, int sto
   return eng;
 }
 
-// Also with edmd.audit_balance, whose sleepers' times (balance_audit_seconds) span the stop.
+// Also with edmd.audit_balance, whose sleepers' times (balance_audit_seconds) span the stop, and
+// with edmd.group_balance, whose refused groups wait (edmd.sleep_retry) across it.
 TEST(EdmdCheckpoint, RestoredRunContinuesBitForBit) {
   const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
-  for (bool audit : {false, true}) {
+  for (int mode = 0; mode < 3; ++mode) {
+    const bool audit = mode == 1;
     EdmdSettings set;
     set.audit_balance = audit;
+    set.group_balance = mode == 2;
+    set.sleep_retry = 0.05;  // (long enough to span a stop)
     const auto whole = run(s, set, -1);
     EXPECT_GT(whole->counters()["sleeps"].get<long long>(), 0);
     EXPECT_GT(whole->counters()["elastic_tc"].get<long long>(), 0);
     EXPECT_EQ(whole->counters()["balance_audit_disks"].get<long long>() > 0, audit);
+    if (mode == 2) {
+      EXPECT_GT(whole->counters()["unbalanced_groups"].get<long long>(), 0);
+    }
     for (int stop_at : {2, 5}) {  // among sleeping kicked disks; after the opening
       const auto resumed = run(s, set, stop_at);
       EXPECT_EQ(resumed->counters().dump(), whole->counters().dump())
@@ -155,6 +162,8 @@ TEST(EdmdCheckpoint, StateFromBeforeTheEnergyAuditIsContinued) {
   old.erase("energy_audit");
   ASSERT_TRUE(old.contains("forced_unsupported_frozen"));
   old.erase("forced_unsupported_frozen");
+  ASSERT_TRUE(old.contains("sleep_retry_at"));
+  old.erase("sleep_retry_at");  // (edmd.sleep_retry's waits, from 2026-12-24 on)
   for (const char* key : {"rolling_class", "rolling_groups", "rolling_seconds"}) {
     ASSERT_TRUE(old.at("balance_audit").contains(key)) << key;
     old.at("balance_audit").erase(key);  // (the balance audit's classes, from 2026-12-24 on)

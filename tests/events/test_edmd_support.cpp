@@ -141,6 +141,23 @@ TEST(EdmdSupport, AGroupThatCannotStandAsAWholeStaysAwakeIfAsked) {
   }
 }
 
+// edmd.sleep_retry: a refused group waits before it is tested again, fewer tests for the same
+// outcome (the pair comes apart, disk 1 on the floor).
+TEST(EdmdSupport, ARefusedGroupWaitsBeforeItIsTestedAgain) {
+  long long tests[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    EdmdSettings set;
+    set.group_balance = true;
+    set.sleep_retry = k == 0 ? 0.0 : 1e-2;
+    EdmdEngine eng(leaning_pair(), set);
+    eng.advance(1.0);
+    tests[k] = eng.counters()["unbalanced_groups"].get<long long>();
+    EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo) << k;
+  }
+  EXPECT_GT(tests[1], 0);
+  EXPECT_LT(tests[1], tests[0]);
+}
+
 // edmd.balance_rolling grants the joint test a rolling resistance: the pair stands with one of
 // 0.0362 or more (test_group_statics.cpp), so with 0.037 it falls asleep at once as with the
 // defaults, and with 0.035 it comes apart as with the joint test alone.
@@ -184,6 +201,54 @@ TEST(EdmdSupport, ASleeperThatCannotTakeTheLoadWakes) {
       EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
       EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
       EXPECT_LT(eng.state(0).position.x(), -0.1);
+    }
+  }
+}
+
+// A stack on a floor: disk Z, disk 0 right on top of it, and disk 1 dropped from 1e-5 R onto
+// disk 0 (line of centres 30 degrees from the vertical) and against a wall; mu = 1.5. Z can take
+// no sideways push at its top (its two contacts, top and bottom, balance its torque only with
+// vertical forces), so disk 0 gets only a vertical force from it, cannot push back on disk 1, and
+// the three fall apart at any friction. Disk 1 on disk 0 held in place, and disk 0 on Z held in
+// place, each stand (mu >= 1, as the leaning pair): only a test of the whole sleeping stack sees
+// it. Z and 0 fall asleep first; when 1 lands, the test of the sleepers under it (the carriers
+// and what they rest on) refuses, and the stack comes down as without sleeping: disk 1 ends on
+// the floor.
+Scene dropped_stack() {
+  const double r = test::kRo, gap = 1e-8 * test::kRo;
+  const double c30 = std::cos(test::kPi / 6.0), s30 = 0.5;
+  Scene s;
+  s.material.friction = 1.5;
+  s.walls.push_back({{Vec2(-2.0, 0.0), Vec2(2.0, 0.0)}, false});
+  const Vec2 z(0.0, r + gap), a(0.0, 3.0 * r + 2.0 * gap);
+  const Vec2 b = a + (2.0 * r + gap) * Vec2(s30, c30);
+  s.walls.push_back({{Vec2(b.x() + r + gap, 0.0), Vec2(b.x() + r + gap, 1.0)}, false});
+  test::add_disk(s, r, z);
+  test::add_disk(s, r, a);
+  test::add_disk(s, r, b + Vec2(0.0, 1e-5 * r));
+  return s;
+}
+
+TEST(EdmdSupport, TheSleepersUnderAGroupAreTestedAsAWhole) {
+  EdmdSettings awake;
+  awake.sleep_speed = 0.0;
+  EdmdEngine free(dropped_stack(), awake);
+  free.advance(1.0);
+  ASSERT_LT(free.state(2).position.y(), 1.01 * test::kRo);  // disk 1 on the floor
+  for (bool balance : {false, true}) {
+    EdmdSettings set;
+    set.group_balance = balance;
+    set.validate = true;
+    EdmdEngine eng(dropped_stack(), set);
+    const double y1 = eng.state(2).position.y();
+    eng.advance(1.0);
+    const auto c = eng.counters();
+    if (!balance) {
+      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1) && eng.asleep(2));
+      EXPECT_NEAR(eng.state(2).position.y(), y1, 1e-4 * test::kRo);
+    } else {
+      EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
+      EXPECT_LT(eng.state(2).position.y(), 1.01 * test::kRo);
     }
   }
 }

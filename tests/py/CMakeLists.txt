@@ -8,3 +8,6 @@ foreach(case SurvivalTest AnalyzeTest CrosscheckTest ThroughTheBinaryTest)
   set_tests_properties(py_analysis_${case} PROPERTIES LABELS unit TIMEOUT 600
                        ENVIRONMENT "CLOGSIM_TEST_BINARY=$<TARGET_FILE:clogsim>;MPLBACKEND=Agg")
 endforeach()
+# tools/py/pile_statics.py (the joint static test of a resting pile) on known scenes.
+add_test(NAME py_pile_statics COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_pile_statics.py -v)
+set_tests_properties(py_pile_statics PROPERTIES LABELS unit TIMEOUT 120)
