@@ -66,7 +66,8 @@ struct EdmdSettings {
   /// tests (does it stand as a whole with its riders; does the sleeping pile under it take the
   /// load) without acting on them, and count the groups that fail and the disk-seconds their
   /// members sleep until woken (counters "balance_audit_*"). The events are the same as without
-  /// it.
+  /// it; the cost is not (a linear program of the whole sleeping pile at every group sleep: about
+  /// 7 times the CPU time on `clogsim run --chi 0 --duration 0.5 --seed 4`).
   bool audit_balance = false;
 
   /// [1] The joint test of group_balance and audit_balance holds a disk's torques to

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "events/edmd_engine.hpp"
 #include "tests/events/edmd_test_scenes.hpp"
@@ -115,28 +116,47 @@ Scene leaning_pair(double drop = 0.0) {
   return s;
 }
 
+// `scene` after 1 s with `set` (validated); the settings with group_balance as given, or with
+// sleeping off.
+std::unique_ptr<EdmdEngine> one_second(const Scene& scene, EdmdSettings set) {
+  set.validate = true;
+  auto eng = std::make_unique<EdmdEngine>(scene, set);
+  eng->advance(1.0);
+  return eng;
+}
+EdmdSettings balancing(bool on) {
+  EdmdSettings set;
+  set.group_balance = on;
+  return set;
+}
+EdmdSettings no_sleeping() {
+  EdmdSettings set;
+  set.sleep_speed = 0.0;
+  return set;
+}
+
+// The leaning pair asleep where it started, nothing refused; or come apart after refusals, disk 1
+// on the floor.
+void expect_pair_asleep_in_place(const EdmdEngine& eng) {
+  EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
+  EXPECT_NEAR(eng.state(1).position.y(), leaning_pair().initial[1].position.y(), 1e-6);
+  EXPECT_EQ(eng.counters()["unbalanced_groups"].get<long long>(), 0);
+}
+void expect_pair_apart(const EdmdEngine& eng) {
+  EXPECT_GT(eng.counters()["unbalanced_groups"].get<long long>(), 0);
+  EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
+}
+
 TEST(EdmdSupport, AGroupThatCannotStandAsAWholeStaysAwakeIfAsked) {
-  EdmdSettings awake;
-  awake.sleep_speed = 0.0;
-  EdmdEngine free(leaning_pair(), awake);
-  free.advance(1.0);
-  ASSERT_LT(free.state(0).position.x(), -0.1);
+  const auto free = one_second(leaning_pair(), no_sleeping());
+  ASSERT_LT(free->state(0).position.x(), -0.1);
   for (bool balance : {false, true}) {
-    EdmdSettings set;
-    set.group_balance = balance;
-    set.validate = true;
-    EdmdEngine eng(leaning_pair(), set);
-    const double y1 = eng.state(1).position.y();
-    eng.advance(1.0);
-    const auto c = eng.counters();
+    const auto eng = one_second(leaning_pair(), balancing(balance));
     if (!balance) {
-      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
-      EXPECT_NEAR(eng.state(1).position.y(), y1, 1e-6);
-      EXPECT_EQ(c["unbalanced_groups"].get<long long>(), 0);
+      expect_pair_asleep_in_place(*eng);
     } else {
-      EXPECT_GT(c["unbalanced_groups"].get<long long>(), 0);
-      EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
-      EXPECT_NEAR(eng.state(0).position.x(), free.state(0).position.x(), 1e-6);
+      expect_pair_apart(*eng);
+      EXPECT_NEAR(eng->state(0).position.x(), free->state(0).position.x(), 1e-6);
     }
   }
 }
@@ -146,13 +166,11 @@ TEST(EdmdSupport, AGroupThatCannotStandAsAWholeStaysAwakeIfAsked) {
 TEST(EdmdSupport, ARefusedGroupWaitsBeforeItIsTestedAgain) {
   long long tests[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
-    EdmdSettings set;
-    set.group_balance = true;
+    EdmdSettings set = balancing(true);
     set.sleep_retry = k == 0 ? 0.0 : 1e-2;
-    EdmdEngine eng(leaning_pair(), set);
-    eng.advance(1.0);
-    tests[k] = eng.counters()["unbalanced_groups"].get<long long>();
-    EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo) << k;
+    const auto eng = one_second(leaning_pair(), set);
+    tests[k] = eng->counters()["unbalanced_groups"].get<long long>();
+    EXPECT_NEAR(eng->state(1).position.y(), test::kRo, 1e-3 * test::kRo) << k;
   }
   EXPECT_GT(tests[1], 0);
   EXPECT_LT(tests[1], tests[0]);
@@ -163,22 +181,13 @@ TEST(EdmdSupport, ARefusedGroupWaitsBeforeItIsTestedAgain) {
 // defaults, and with 0.035 it comes apart as with the joint test alone.
 TEST(EdmdSupport, TheJointTestWithRollingResistanceHoldsThePairFromItsThreshold) {
   for (double rolling : {0.035, 0.037}) {
-    EdmdSettings set;
-    set.group_balance = true;
+    EdmdSettings set = balancing(true);
     set.balance_rolling = rolling;
-    set.validate = true;
-    EdmdEngine eng(leaning_pair(), set);
-    const double y1 = eng.state(1).position.y();
-    eng.advance(1.0);
-    const auto c = eng.counters();
-    if (rolling > 0.0362) {
-      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
-      EXPECT_NEAR(eng.state(1).position.y(), y1, 1e-6);
-      EXPECT_EQ(c["unbalanced_groups"].get<long long>(), 0);
-    } else {
-      EXPECT_GT(c["unbalanced_groups"].get<long long>(), 0);
-      EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
-    }
+    const auto eng = one_second(leaning_pair(), set);
+    if (rolling > 0.0362)
+      expect_pair_asleep_in_place(*eng);
+    else
+      expect_pair_apart(*eng);
   }
 }
 
@@ -188,19 +197,15 @@ TEST(EdmdSupport, TheJointTestWithRollingResistanceHoldsThePairFromItsThreshold)
 // (group_balance's carrier test): disk 0 wakes, and the pair comes apart as before.
 TEST(EdmdSupport, ASleeperThatCannotTakeTheLoadWakes) {
   for (bool balance : {false, true}) {
-    EdmdSettings set;
-    set.group_balance = balance;
-    set.validate = true;
-    EdmdEngine eng(leaning_pair(1e-5 * test::kRo), set);
-    eng.advance(1.0);
-    const auto c = eng.counters();
+    const auto eng = one_second(leaning_pair(1e-5 * test::kRo), balancing(balance));
+    const auto c = eng->counters();
     if (!balance) {
-      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
-      EXPECT_GT(eng.state(1).position.y(), 2.7 * test::kRo);
+      EXPECT_TRUE(eng->asleep(0) && eng->asleep(1));
+      EXPECT_GT(eng->state(1).position.y(), 2.7 * test::kRo);
     } else {
       EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
-      EXPECT_NEAR(eng.state(1).position.y(), test::kRo, 1e-3 * test::kRo);
-      EXPECT_LT(eng.state(0).position.x(), -0.1);
+      EXPECT_NEAR(eng->state(1).position.y(), test::kRo, 1e-3 * test::kRo);
+      EXPECT_LT(eng->state(0).position.x(), -0.1);
     }
   }
 }
@@ -230,25 +235,18 @@ Scene dropped_stack() {
 }
 
 TEST(EdmdSupport, TheSleepersUnderAGroupAreTestedAsAWhole) {
-  EdmdSettings awake;
-  awake.sleep_speed = 0.0;
-  EdmdEngine free(dropped_stack(), awake);
-  free.advance(1.0);
-  ASSERT_LT(free.state(2).position.y(), 1.01 * test::kRo);  // disk 1 on the floor
+  const auto free = one_second(dropped_stack(), no_sleeping());
+  ASSERT_LT(free->state(2).position.y(), 1.01 * test::kRo);  // disk 1 on the floor
+  const double y1 = dropped_stack().initial[2].position.y();
   for (bool balance : {false, true}) {
-    EdmdSettings set;
-    set.group_balance = balance;
-    set.validate = true;
-    EdmdEngine eng(dropped_stack(), set);
-    const double y1 = eng.state(2).position.y();
-    eng.advance(1.0);
-    const auto c = eng.counters();
+    const auto eng = one_second(dropped_stack(), balancing(balance));
+    const auto c = eng->counters();
     if (!balance) {
-      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1) && eng.asleep(2));
-      EXPECT_NEAR(eng.state(2).position.y(), y1, 1e-4 * test::kRo);
+      EXPECT_TRUE(eng->asleep(0) && eng->asleep(1) && eng->asleep(2));
+      EXPECT_NEAR(eng->state(2).position.y(), y1, 1e-4 * test::kRo);
     } else {
       EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
-      EXPECT_LT(eng.state(2).position.y(), 1.01 * test::kRo);
+      EXPECT_LT(eng->state(2).position.y(), 1.01 * test::kRo);
     }
   }
 }
