@@ -157,6 +157,13 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     saved.merge_patch(s.at("settings"));
     if (saved != settings())
       mismatch("the state was saved with other engine settings: " + s.at("settings").dump());
+    // group_balance and audit_balance were another test before edmd.sleep_retry came with the
+    // present one (2026-12-24): such a state would go on under two rules.
+    const nlohmann::json& saved_edmd = s.at("settings").at("edmd");
+    if ((settings_.group_balance || settings_.audit_balance) && !saved_edmd.contains("sleep_retry"))
+      mismatch(
+          "the state was saved by an engine whose group_balance / audit_balance test was "
+          "another one (before edmd.sleep_retry)");
     const nlohmann::json& disks = s.at("disks");
     if (disks.size() != disks_.size())
       mismatch("the state has " + std::to_string(disks.size()) + " disks, the scene " +
@@ -255,6 +262,9 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       if (retry_at.size() != disks_.size())
         refuse("sleep_retry_at has " + std::to_string(retry_at.size()) + " entries for " +
                std::to_string(disks_.size()) + " disks");
+      for (double t : retry_at)  // (a wait starts at most now and lasts sleep_retry)
+        if (!(t >= 0.0 && t <= time + settings_.sleep_retry))
+          refuse("sleep_retry_at holds " + std::to_string(t) + " at t = " + std::to_string(time));
     }
     std::array<long long, kRollingClasses> rolling_groups{};
     std::array<double, kRollingClasses> rolling_seconds{};
@@ -274,12 +284,16 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
         audit_class = a.at("rolling_class").get<std::vector<int>>();
         rolling_groups = a.at("rolling_groups").get<std::array<long long, kRollingClasses>>();
         rolling_seconds = a.at("rolling_seconds").get<std::array<double, kRollingClasses>>();
-        if (audit_class.size() != disks_.size())
-          refuse("balance_audit.rolling_class has " + std::to_string(audit_class.size()) +
-                 " entries for " + std::to_string(disks_.size()) + " disks");
-        for (int c : audit_class)
-          if (c < -1 || c >= kRollingClasses)
-            refuse("balance_audit.rolling_class holds " + std::to_string(c));
+        if (audit_class.size() != disks_.size() ||
+            a.at("rolling_groups").size() != kRollingClasses ||
+            a.at("rolling_seconds").size() != kRollingClasses)
+          refuse("balance_audit.rolling_class, _groups or _seconds has the wrong length");
+        for (std::size_t k = 0; k < audit_class.size(); ++k)
+          if (audit_class[k] < -1 || audit_class[k] >= kRollingClasses ||
+              (audit_class[k] >= 0 && audit_since[k] < 0.0))
+            refuse("balance_audit.rolling_class holds " + std::to_string(audit_class[k]) +
+                   " for disk " + std::to_string(k) + ", asleep since " +
+                   std::to_string(audit_since[k]));
       }
     }
 

@@ -142,7 +142,7 @@ nlohmann::json EdmdEngine::counters() const {
   std::array<double, kRollingClasses> rolling_seconds = audit_rolling_seconds_;
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     if (unbalanced_since_[k] >= 0.0) audit_seconds += time_ - unbalanced_since_[k];
-    if (unbalanced_class_[k] >= 0)
+    if (unbalanced_class_[k] >= 0 && unbalanced_since_[k] >= 0.0)
       rolling_seconds[unbalanced_class_[k]] += time_ - unbalanced_since_[k];
     const Disk& d = disks_[k];
     asleep += d.asleep ? 1 : 0;

@@ -241,7 +241,7 @@ bool EdmdEngine::supported(int i) const {
   return false;
 }
 
-// edmd.group_balance: do the members (marked, mark_ == stamp_) and their riders (the awake disks
+// edmd.group_balance: do the members and their riders (the awake disks
 // touching them) stand on walls, corners, sleepers and each other, and can the sleepers under
 // them take their load? Contacts are those supported() sees, each pair once; a rider's contact
 // with an awake disk outside the group counts as immovable (that disk carries its own share: the
@@ -250,9 +250,11 @@ bool EdmdEngine::supported(int i) const {
 // test: the sleepers they touch (the carriers) and every sleeper connected to those by contacts
 // (the sleeping pile they would join) movable too, on walls and corners: if the whole cannot
 // stand, the load would move it (kOverloads), unless that pile cannot stand even without the
-// group (kCarriersFall: a forced sleeper, say); either way the carriers are in `carriers`, and
-// group_balance wakes them. So each sleep keeps the sleeping pile, with the loads of the awake
-// disks resting on the group, in joint equilibrium. The tolerance of the single-contact test
+// group (kCarriersFall: a forced sleeper, say); either way the disks to wake are in `carriers`
+// (for kCarriersFall the pile's unsupported forced sleepers, or the whole pile if none), and
+// group_balance wakes them. So a group sleeps only onto a pile that stands with it and the loads
+// of the awake disks resting on it (forced sleeps and the wake cascade, which tests one sleeper at
+// a time, are not held to this). The tolerance of the single-contact test
 // (support_angle) holds at any load and friction (group_statics.hpp), so a lone member that
 // passed supported() and carries nothing passes the first test.
 EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<int, 256>& members,
@@ -336,8 +338,15 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
     pile_only.push_back(
         {contacts[c].a - m, contacts[c].b < 0 ? -1 : contacts[c].b - m, contacts[c].normal});
   const std::vector<double> pile_weight(weight.begin() + m, weight.end());
-  return group_in_balance(pile_only, pile_weight, up, mu, tilt) ? Balance::kOverloads
-                                                                : Balance::kCarriersFall;
+  if (group_in_balance(pile_only, pile_weight, up, mu, tilt)) return Balance::kOverloads;
+  // The pile does not stand even without the group: what should move in it is not the layer the
+  // group touches. Its forced sleepers that no support test passed (the crash barrier's) are to
+  // wake if it has any, else the whole pile.
+  carriers.clear();
+  for (int id : held)
+    if (forced_since_[id] >= 0.0) carriers.push_back(id);
+  if (carriers.empty()) carriers = held;
+  return Balance::kCarriersFall;
 }
 
 // The torque tolerance of the joint test (edmd.balance_rolling).

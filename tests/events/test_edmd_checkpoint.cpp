@@ -116,6 +116,27 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   nlohmann::json frozen = state;
   frozen["forced_unsupported_frozen"]["since"].erase(0);
   EXPECT_NE(refusal(s, set, frozen).find("since has 29 entries for 30 disks"), std::string::npos);
+  // The balance audit's classes and the sleep waits must fit the rest of the state.
+  nlohmann::json classed = state;
+  classed["balance_audit"]["rolling_class"][3] = 1;  // a class for a disk not asleep so
+  EXPECT_NE(refusal(s, set, classed).find("rolling_class holds 1 for disk 3"), std::string::npos);
+  nlohmann::json longer = state;
+  longer["balance_audit"]["rolling_groups"].push_back(0);
+  EXPECT_NE(refusal(s, set, longer).find("wrong length"), std::string::npos);
+  nlohmann::json waiting = state;
+  waiting["sleep_retry_at"][2] = 1e9;
+  EXPECT_NE(refusal(s, set, waiting).find("sleep_retry_at holds"), std::string::npos);
+  // A state of group_balance's earlier test (before edmd.sleep_retry) is another run.
+  EdmdSettings balance = set;
+  balance.group_balance = true;
+  EdmdEngine balanced(s, balance);
+  balanced.advance(0.2);
+  nlohmann::json earlier = balanced.save_state();
+  EXPECT_EQ(refusal(s, balance, earlier), "accepted");
+  ASSERT_EQ(earlier["settings"]["edmd"].erase("sleep_retry"), 1u);
+  EXPECT_NE(refusal(s, balance, earlier).find("another one (before edmd.sleep_retry)"),
+            std::string::npos);
+  EXPECT_THROW(EdmdEngine(s, balance).restore_state(earlier), StateMismatch);
   nlohmann::json wrong = state;
   wrong["version"] = 99;
   EXPECT_NE(refusal(s, set, wrong).find("version 99"), std::string::npos);

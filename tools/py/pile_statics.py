@@ -5,9 +5,12 @@ opposite between two disks, must balance each disk's weight; each disk's torque 
 relaxed to |sum T| <= rho sum N over its contacts (a rolling resistance rho; rho = 1e-4 is the
 tolerance of the engine's single-contact support test, tan(edmd.support_angle)). A linear
 feasibility problem (scipy's linprog, HiGHS), independent of the engine's GLPK test
-(events/group_statics.cpp). Disks that move (any velocity or spin: awake in the event-driven
-engine) are left out, with their loads. Weights are proportional to the disk's area (uniform
-density), as in the experiment.
+(events/group_statics.cpp). Disks whose velocity and spin are exactly 0 (asleep in the
+event-driven engine, or just placed at rest) count as at rest; the others move and are left out,
+with the support they give.
+Weights are proportional to the disk's area (uniform density), as in the experiment. A run
+folder's walls are the silo's four fixed walls: its frames start at the opening (t = 0), once the
+lid under the aperture is gone. Periodic scenes are not handled (no minimum image).
 
     python3 pile_statics.py SCENE.json                # the output of `clogsim simulate`
     python3 pile_statics.py RUN --times 0.59 0.69 ... # frames of RUN/trajectory.xyz (run --frames)
