@@ -41,6 +41,8 @@ ROLLING = (1e-4, 1e-3, 1e-2, 1e-1)
 
 def closest_on_segment(p, a, b):
     ab = b - a
+    if not np.dot(ab, ab) > 0.0:  # a wall of zero length: its point
+        return a
     t = np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0)
     return a + t * ab
 
@@ -58,7 +60,7 @@ def contacts(pos, rad, walls, gap):
     for i, j in sorted(tree.query_pairs(2.0 * rad.max() * (1.0 + gap))):
         dr = pos[i] - pos[j]
         dist = np.linalg.norm(dr)
-        if dist - rad[i] - rad[j] < gap * min(rad[i], rad[j]):
+        if dist > 0.0 and dist - rad[i] - rad[j] < gap * min(rad[i], rad[j]):  # (as the engine)
             out.append((i, j, dr / dist))
     return out
 
