@@ -47,7 +47,8 @@
 //    as a whole, validation/paper/edmd-sweep-v2/README.md, "The wedge rule"). edmd.group_balance
 //    = true (default false, the sweeps' engine) adds the joint test: the group sleeps only if one
 //    set of forces holds all its members at once under the weight of the awake disks touching
-//    it, and the sleeping pile under it can take that load (else the sleepers it touches wake);
+//    it, and the sleeping pile under it can take that load (else the sleepers it touches wake, or
+//    the pile's unsupported forced sleepers if it does not stand even without the group);
 //    linear feasibility problems solved by GLPK (group_statics.hpp). An awake disk hitting
 //    a sleeper with normal speed below wake_speed sees an immovable body (inv_mass = inv_inertia =
 //    0); above it the sleeper wakes and the collision is ordinary. When a disk wakes or is moved by

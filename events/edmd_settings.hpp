@@ -57,7 +57,9 @@ struct EdmdSettings {
   /// as a whole, one set of contact forces inside the Coulomb cones balancing every body's weight
   /// and torque at once (group_statics.hpp, a linear feasibility problem); and the sleeping pile
   /// it would join (the sleepers it touches and every sleeper connected to them) still stands
-  /// under that load (if not, the sleepers it touches wake). Refused groups wait sleep_retry.
+  /// under that load (if not, the sleepers it touches wake; if the pile does not stand even
+  /// without the group, its unsupported forced sleepers wake, or all of it). Refused groups wait
+  /// sleep_retry.
   /// Sound on small scenes; its cost and what it leaves are measured in
   /// validation/paper/edmd-sweep-v2/README.md, "The joint test".
   bool group_balance = false;
