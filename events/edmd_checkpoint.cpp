@@ -147,6 +147,11 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
   auto mismatch = [](const std::string& what) {
     throw StateMismatch("EdmdEngine::restore_state: " + what);
   };
+  auto one_per_disk = [&](const std::string& name, std::size_t entries) {
+    if (entries != disks_.size())
+      refuse(name + " has " + std::to_string(entries) + " entries for " +
+             std::to_string(disks_.size()) + " disks");
+  };
   try {
     if (s.at("version").get<int>() != kStateVersion)
       mismatch("state version " + s.at("version").dump() + ", this engine reads version " +
@@ -210,9 +215,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     if (s.contains("forced_unsupported_frozen")) {
       const nlohmann::json& f = s.at("forced_unsupported_frozen");
       since = f.at("since").get<std::vector<double>>();
-      if (since.size() != disks_.size())
-        refuse("forced_unsupported_frozen.since has " + std::to_string(since.size()) +
-               " entries for " + std::to_string(disks_.size()) + " disks");
+      one_per_disk("forced_unsupported_frozen.since", since.size());
       frozen_seconds = f.at("seconds").get<double>();
       frozen_longest = f.at("longest").get<double>();
       until_kick = f.at("until_kick").get<long long>();
@@ -259,9 +262,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     std::vector<double> retry_at(disks_.size(), 0.0);
     if (s.contains("sleep_retry_at")) {
       retry_at = s.at("sleep_retry_at").get<std::vector<double>>();
-      if (retry_at.size() != disks_.size())
-        refuse("sleep_retry_at has " + std::to_string(retry_at.size()) + " entries for " +
-               std::to_string(disks_.size()) + " disks");
+      one_per_disk("sleep_retry_at", retry_at.size());
       for (double t : retry_at)  // (a wait starts at most now and lasts sleep_retry)
         if (!(t >= 0.0 && t <= time + settings_.sleep_retry))
           refuse("sleep_retry_at holds " + std::to_string(t) + " at t = " + std::to_string(time));
@@ -271,9 +272,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     if (s.contains("balance_audit")) {
       const nlohmann::json& a = s.at("balance_audit");
       audit_since = a.at("since").get<std::vector<double>>();
-      if (audit_since.size() != disks_.size())
-        refuse("balance_audit.since has " + std::to_string(audit_since.size()) + " entries for " +
-               std::to_string(disks_.size()) + " disks");
+      one_per_disk("balance_audit.since", audit_since.size());
       audit_falling = a.at("falling").get<long long>();
       audit_overloading = a.at("overloading").get<long long>();
       audit_carriers_fall = a.at("carriers_fall").get<long long>();
