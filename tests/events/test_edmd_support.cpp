@@ -176,6 +176,22 @@ TEST(EdmdSupport, ARefusedGroupWaitsBeforeItIsTestedAgain) {
   EXPECT_LT(tests[1], tests[0]);
 }
 
+// A disk taken out and put back (place_disk, the experiment's re-injection) leaves the wait of
+// a group refused at its old place behind: with a wait of 10 s, disk 1 of the leaning pair, put
+// at rest on the floor far from disk 0 once the pair has come apart, falls asleep there at once.
+TEST(EdmdSupport, AReinjectedDiskDoesNotKeepTheWaitOfItsOldGroup) {
+  EdmdSettings set = balancing(true);
+  set.sleep_retry = 10.0;
+  set.validate = true;
+  EdmdEngine eng(leaning_pair(), set);
+  eng.advance(0.5);
+  ASSERT_GT(eng.counters()["unbalanced_groups"].get<long long>(), 0);
+  ASSERT_FALSE(eng.asleep(1));
+  eng.place_disk(1, Vec2(1.5, test::kRo * (1.0 + 1e-8)));
+  eng.advance(0.6);
+  EXPECT_TRUE(eng.asleep(1));
+}
+
 // edmd.balance_rolling grants the joint test a rolling resistance: the pair stands with one of
 // 0.0362 or more (test_group_statics.cpp), so with 0.037 it falls asleep at once as with the
 // defaults, and with 0.035 it comes apart as with the joint test alone.
@@ -247,6 +263,52 @@ TEST(EdmdSupport, TheSleepersUnderAGroupAreTestedAsAWhole) {
     } else {
       EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
       EXPECT_LT(eng->state(2).position.y(), 1.01 * test::kRo);
+    }
+  }
+}
+
+// A pile that does not stand even without the group that lands on it (balance_of's
+// kCarriersFall). Disk Z is frozen unsupported on a slope it slides down (friction 0.1 below
+// tan 0.3): with instant_time = 1e-3 s the lift's hops jam and the crash barrier forces it
+// asleep (as in test_edmd_engine.cpp). Disk 1 is then put on top of it, 1e-6 R above the vertical
+// contact, and lands at 0.3 mm/s (below wake_speed: Z is immovable to it). Tested alone, disk 1
+// stands on Z. Without group_balance it sleeps there and the two stay frozen. With it, the pile
+// under disk 1 (Z alone) does not stand even without it, so its unsupported forced sleeper wakes:
+// Z slides on, 2.8 microns (measured) before the barrier freezes it again. (Without the wake, Z
+// stays where it was, to the bit.)
+TEST(EdmdSupport, APileThatCannotStandWithoutTheGroupWakesItsForcedSleepers) {
+  const double theta = 0.3, r = test::kRo;
+  const Vec2 dir(std::cos(theta), -std::sin(theta)), nrm(std::sin(theta), std::cos(theta));
+  for (bool balance : {false, true}) {
+    Scene s;
+    s.material.friction = 0.1;
+    s.walls.push_back({{Vec2(0, 0), 10.0 * dir}, false});
+    s.walls.push_back({{Vec2(20, 0), Vec2(21, 0)}, false});  // disk 1 waits on a floor of its own
+    test::add_disk(s, r, 0.5 * dir + r * nrm);
+    test::add_disk(s, r, Vec2(20.5, r));
+    EdmdSettings set = balancing(balance);
+    set.instant_time = 1e-3;
+    set.validate = true;
+    EdmdEngine eng(s, set);
+    eng.advance(0.5);
+    ASSERT_EQ(eng.counters()["forced_sleeps_unsupported"].get<long long>(), 1) << balance;
+    ASSERT_TRUE(eng.asleep(0) && eng.asleep(1)) << balance;
+    const Vec2 z = eng.state(0).position;
+    const Vec2 landing = z + Vec2(0.0, 2.0 * r * (1.0 + 1e-6));
+    eng.place_disk(1, landing);
+    eng.advance(1.0);
+    const auto c = eng.counters();
+    if (!balance) {
+      EXPECT_TRUE(eng.asleep(0) && eng.asleep(1));
+      EXPECT_EQ(eng.state(0).position, z);
+      EXPECT_NEAR(eng.state(1).position.y(), landing.y() - 1e-6 * 2.0 * r, 1e-9);
+      EXPECT_EQ(c["overloaded_carriers"].get<long long>(), 0);
+    } else {
+      EXPECT_GT(c["overloaded_carriers"].get<long long>(), 0);
+      EXPECT_GT((eng.state(0).position - z).dot(dir), 1e-7);  // Z went on down the slope
+      // The barrier freezes Z again a few microns on (the hops jam): the second unsupported
+      // forced sleep. That the pile stands now is not claimed; only that the path woke Z.
+      EXPECT_EQ(c["forced_sleeps_unsupported"].get<long long>(), 2);
     }
   }
 }
