@@ -60,6 +60,7 @@ void EdmdEngine::place_disk(int id, const Vec2& position) {
   d.omega = 0.0;
   d.reported = false;
   d.last_collision = -1e300;
+  retry_at_[id] = 0.0;  // a wait of edmd.sleep_retry belonged to a group at its old place
   ++d.count;
   unlink(id);
   link(id, cell_of(d.pos));
