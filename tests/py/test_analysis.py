@@ -177,6 +177,21 @@ class SurvivalTest(unittest.TestCase):
         self.assertTrue(all(math.isnan(x) for x in cd.bootstrap_median_ci([])))
 
 
+class IniTest(unittest.TestCase):
+    """trajectory.read_ini reads comments as clogsim does (core/settings.cpp)."""
+
+    def test_comments_start_only_at_a_blank_or_the_line_start(self):
+        import trajectory
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "config.ini")
+            with open(path, "w", encoding="utf-8") as f:
+                f.write("# a comment\n; another\n[sweep]\nout = runs/a#2\n"
+                        "x = 3  # m\ny = 4\t; s\nz = a;b\n[edmd]\ntc = 1e-7\n")
+            self.assertEqual(trajectory.read_ini(path),
+                             {"sweep.out": "runs/a#2", "sweep.x": "3", "sweep.y": "4",
+                              "sweep.z": "a;b", "edmd.tc": "1e-7"})
+
+
 class AnalyzeTest(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()

@@ -126,12 +126,22 @@ def read_trajectory(path: str) -> list:
         return parse_trajectory(f.read())
 
 
+def strip_ini_comment(line: str) -> str:
+    """The line without its comment, by clogsim's rule (core/settings.cpp, comment_start): a
+    comment starts at a '#' or ';' that begins the line or follows a blank, so "x = 3  # m" is 3
+    and "out = runs/a#2" keeps its '#'."""
+    for k, ch in enumerate(line):
+        if ch in "#;" and (k == 0 or line[k - 1] in " \t"):
+            return line[:k]
+    return line
+
+
 def read_ini(path: str) -> dict:
     """config.ini as {"section.key": "value"} (the format of `clogsim config`)."""
     out, section = {}, ""
     with open(path, "r", encoding="utf-8") as f:
         for raw in f:
-            line = raw.split("#", 1)[0].strip()
+            line = strip_ini_comment(raw.rstrip("\n")).strip()
             if not line:
                 continue
             if line.startswith("[") and line.endswith("]"):
