@@ -177,6 +177,52 @@ class SurvivalTest(unittest.TestCase):
         self.assertTrue(all(math.isnan(x) for x in cd.bootstrap_median_ci([])))
 
 
+class EgressTest(unittest.TestCase):
+    """egress.csv as clogsim_data.read_egress and trajectory.load_run read it: the unfinished last
+    line of an interrupted run (no newline) is left out, any other malformed row is refused."""
+
+    def folder_with_egress(self, root, text):
+        write_run(root, "box2d", 0.4, 0.4, 0, 1, 1, 0, 0)
+        folder = os.path.join(root, "runs", "box2d_r0.4_chi0.4_0")
+        with open(os.path.join(folder, "config.ini"), "w") as f:
+            f.write("[run]\nengine = box2d\n")
+        with open(os.path.join(folder, "egress.csv"), "w", newline="") as f:
+            f.write(text)
+        return folder
+
+    def test_an_unfinished_last_line_is_left_out(self):
+        import trajectory
+        # Cut before the species (csv reads it as None, which raised AttributeError), inside the
+        # time ("12.34" of "12.3456") and inside the species (read as an exit of species "orig").
+        for cut in ("1.2", "12.34", "1.5,3,orig"):
+            with tempfile.TemporaryDirectory() as d:
+                folder = self.folder_with_egress(
+                    d, "t,id,species\n0.5,1,original\n1.0,2,added\n" + cut)
+                t, s = cd.read_egress(folder)
+                self.assertEqual(list(t), [0.5, 1.0], cut)
+                self.assertEqual(list(s), ["original", "added"], cut)
+                self.assertEqual(trajectory.load_run(folder, frames=False).exits,
+                                 [(0.5, 1, "original"), (1.0, 2, "added")], cut)
+
+    def test_a_malformed_complete_line_is_refused(self):
+        import trajectory
+        # A complete line (it ends with a newline) is no unfinished write: a short row, a
+        # species that is neither, an id that is no integer, a time that is none are errors
+        # naming the file and line, within the file or as its last line.
+        for bad in ("1.2", "1.5,3,orig", "1.5,3.5,original", "x,3,original"):
+            for after in ("1.8,4,added\n", ""):
+                with tempfile.TemporaryDirectory() as d:
+                    folder = self.folder_with_egress(
+                        d, "t,id,species\n0.5,1,original\n" + bad + "\n" + after)
+                    where = os.path.join(folder, "egress.csv") + ", line 3"
+                    with self.assertRaises(cd.DataError) as e:
+                        cd.read_egress(folder)
+                    self.assertIn(where, str(e.exception))
+                    with self.assertRaises(trajectory.TrajectoryError) as e:
+                        trajectory.load_run(folder, frames=False)
+                    self.assertIn(where, str(e.exception))
+
+
 class IniTest(unittest.TestCase):
     """trajectory.read_ini reads comments as clogsim does (core/settings.cpp)."""
 
@@ -298,6 +344,35 @@ class AnalyzeTest(unittest.TestCase):
                 else:
                     self.assertIn("**Q_P = 1.6000 /s**", report)
                 self.assertEqual(len(os.listdir(os.path.join(d, "figures"))), 8)
+
+    def test_a_run_without_arches_adds_nothing_to_the_added_disks_per_arch(self):
+        # clogsim leaves added_per_arch empty (0 / 0) for a run that removed no arch; with its
+        # run folder missing as well, it dropped the (r, chi) point of Fig. 5b and printed "-"
+        # as the report's 'added per arch', although it adds 0 disks and 0 arches to the sums.
+        import analyze
+        from unittest import mock
+
+        def n_a(with_empty_run):
+            """N_a at r = 0.4, chi = 0.4: the points of Fig. 5b and the report's column."""
+            with tempfile.TemporaryDirectory() as d:
+                rows = [write_run(d, "box2d", 0.4, 0.4, 0, 3.0, 2.0, 4, 0.5)]
+                if with_empty_run:  # realization 1: no folder under runs/
+                    rows.append(dict(rows[0], realization=1, seed=101, arches_removed=0,
+                                     added_per_arch=""))
+                write_results(d, rows)
+                a = analyze.Analysis(d, cd.load_sweep(d), 0.4, 0.4, [0.4])
+                figures = []
+                with mock.patch.object(cd, "save_figure",
+                                       lambda fig, *_: figures.append(fig) or []):
+                    a.fig_arches("box2d")
+                points = [list(c.lines[0].get_ydata()) for c in figures[0].axes[1].containers]
+                a.plt.close(figures[0])
+                (row,) = [x for x in a.engine_report("box2d")
+                          if x.startswith("| 0.4 | 0.4 |") and " ± " in x]  # flow and arches
+                return points, row.split("|")[-2].strip()
+
+        self.assertEqual(n_a(False), ([[0.5]], "0.500"))  # 2 added disks in 4 arches
+        self.assertEqual(n_a(True), n_a(False))
 
     def test_bad_arguments_are_refused(self):
         res = run_tool(ANALYZE, os.path.join(self.dir, "nowhere"))

@@ -75,6 +75,10 @@ def integrity(run):
 
 def added_in_arches(run):
     """Total added disks in the run's removed arches (results.csv, else arches.jsonl)."""
+    # No arch removed: clogsim leaves added_per_arch empty (0 / 0), but the run adds 0 disks
+    # and 0 arches to the sums, whether its folder is there or not.
+    if run.arches_removed == 0:
+        return 0
     if run.arches_removed is not None and math.isfinite(run.added_per_arch):
         return run.added_per_arch * run.arches_removed
     if run.folder:

@@ -241,20 +241,17 @@ def lacking_note(runs) -> list:
 
 
 def read_egress(folder: str):
-    """(times, species) of egress.csv, as numpy arrays, in file order."""
+    """(times, species) of egress.csv, as numpy arrays, in file order. The unfinished last line
+    of an interrupted run (no newline) is left out; any other malformed row raises DataError
+    (trajectory.read_exits)."""
     import numpy as np
-    times, species = [], []
+    from trajectory import read_exits
     path = os.path.join(folder, "egress.csv")
     if not os.path.isfile(path):
         return np.zeros(0), np.array([], dtype=object)
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            try:
-                times.append(float(row["t"]))
-            except (KeyError, TypeError, ValueError):
-                continue  # a truncated last line of an interrupted run
-            species.append(row.get("species", "").strip())
-    return np.asarray(times, dtype=float), np.asarray(species, dtype=object)
+    exits = read_exits(path, error=DataError)
+    return (np.asarray([t for t, _, _ in exits], dtype=float),
+            np.asarray([s for _, _, s in exits], dtype=object))
 
 
 def clog_time_of(folder: str) -> float:

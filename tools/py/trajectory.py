@@ -152,6 +152,41 @@ def read_ini(path: str) -> dict:
     return out
 
 
+EXIT_SPECIES = ("original", "added")
+
+
+def read_exits(path: str, error=TrajectoryError) -> list:
+    """The exits of egress.csv (header t,id,species) as (t, id, species), in file order.
+
+    A last line without its newline is an unfinished write of an interrupted run and is left out,
+    as parse_trajectory does, even when it parses: "12.34" cut from "12.3456" would be a wrong
+    time, and a row cut before its species would be an exit of no species. Any other row that is
+    not a time, an integer id and "original" or "added" raises `error` naming the file and line,
+    so that a damaged file is not read as fewer or different exits."""
+    with open(path, newline="", encoding="utf-8") as f:
+        lines = f.readlines()
+    if lines and not lines[-1].endswith("\n"):
+        lines.pop()
+    reader = csv.DictReader(lines)
+    if reader.fieldnames is None:
+        return []  # empty: the run stopped before its header was written
+    lacking = [c for c in ("t", "id", "species") if c not in reader.fieldnames]
+    if lacking:
+        raise error(f"{path}: missing column(s) {', '.join(lacking)}")
+    exits = []
+    for row in reader:
+        species = (row["species"] or "").strip()
+        try:
+            t, i = float(row["t"]), int(row["id"])
+        except (TypeError, ValueError):
+            t = i = None
+        if t is None or species not in EXIT_SPECIES:
+            raise error(f"{path}, line {reader.line_num}: expected a time, an integer id and "
+                        f"original or added, found {lines[reader.line_num - 1].rstrip()!r}")
+        exits.append((t, i, species))
+    return exits
+
+
 @dataclass
 class RunFolder:
     """Everything drawn from one run folder."""
@@ -197,9 +232,7 @@ def load_run(path: str, frames: bool = True) -> RunFolder:
             summary = json.load(f)
     exits = []
     if os.path.exists(os.path.join(path, "egress.csv")):
-        with open(os.path.join(path, "egress.csv"), newline="", encoding="utf-8") as f:
-            for row in csv.DictReader(f):
-                exits.append((float(row["t"]), int(row["id"]), row["species"]))
+        exits = read_exits(os.path.join(path, "egress.csv"))
     arches = []
     if os.path.exists(os.path.join(path, "arches.jsonl")):
         with open(os.path.join(path, "arches.jsonl"), encoding="utf-8") as f:
