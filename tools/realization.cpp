@@ -2,9 +2,15 @@
 // the files, the progress bar and the summary. Used by `clogsim run` and by sweeps.
 #include "tools/realization.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -81,9 +87,13 @@ nlohmann::json read_checkpoint(const fs::path& dir) {
   }
 }
 
-// Set the engine and the files of `dir` back to the checkpoint; returns the experiment's state.
+/// The output files of a run and their lengths at its checkpoint.
+using FileLengths = std::vector<std::pair<fs::path, std::uintmax_t>>;
+
+// Set the engine back to the checkpoint of `dir` and check that the files are at least as long as
+// it says, into `lengths` (cut_to_checkpoint cuts them); returns the experiment's state.
 ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& settings,
-                                   Engine& engine, double& wall_before) {
+                                   Engine& engine, double& wall_before, FileLengths& lengths) {
   const nlohmann::json cp = read_checkpoint(dir);
   const std::string where = (dir / kCheckpointFile).string();
   try {
@@ -107,17 +117,15 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     const ExperimentState state = experiment_state_from_json(cp.at("experiment"));
     engine.restore_state(cp.at("engine"));
     wall_before = cp.at("wall_seconds").get<double>();
-    std::vector<std::pair<fs::path, std::uintmax_t>> files;  // all checked before any is cut
+    lengths.clear();  // all checked before any is cut
     for (const auto& [name, size] : cp.at("files").items()) {
-      files.emplace_back(dir / name, size.get<std::uintmax_t>());
+      lengths.emplace_back(dir / name, size.get<std::uintmax_t>());
       std::error_code ec;
-      const auto have = fs::file_size(files.back().first, ec);
-      if (ec || have < files.back().second)
-        throw CheckpointDamaged(files.back().first.string() +
+      const auto have = fs::file_size(lengths.back().first, ec);
+      if (ec || have < lengths.back().second)
+        throw CheckpointDamaged(lengths.back().first.string() +
                                 " is shorter than at the checkpoint: cannot resume");
     }
-    for (const auto& [file, size] : files)
-      fs::resize_file(file, size);  // what was written after the checkpoint is redone
     return state;
   } catch (const nlohmann::json::exception& e) {
     throw CheckpointDamaged(where + " is incomplete: " + e.what());
@@ -130,7 +138,44 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
   }
 }
 
+// What was written after the checkpoint is redone.
+void cut_to_checkpoint(const FileLengths& lengths) {
+  for (const auto& [file, size] : lengths) fs::resize_file(file, size);
+}
+
+// The report that the checkpoint of `state` was taken at (report next_report - 1, i.e. that many
+// seconds after the opening), as the run reported it then.
+ExperimentProgress progress_at(const ExperimentState& state, double duration) {
+  return {state.next_report - 1.0, duration, state.result.exits_original, state.result.exits_added,
+          state.result.arches_removed};
+}
+
 }  // namespace
+
+RunLock::RunLock(const fs::path& path, bool wait)
+    : fd_(open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  // A stop signal (its handler is installed without SA_RESTART) interrupts a blocking wait:
+  // wait on, since the write it guards is short and the stop is honoured right after it.
+  do held_ = flock(fd_, wait ? LOCK_EX : LOCK_EX | LOCK_NB) == 0;
+  while (!held_ && errno == EINTR);
+  if (!held_ && errno != EWOULDBLOCK) {  // not "held by another": no locks here at all
+    const std::string why = std::strerror(errno);
+    close(fd_);
+    throw std::runtime_error("cannot lock " + path.string() + ": " + why +
+                             " (run and sweep folders must be on a file system with flock, e.g. "
+                             "Lustre mounted with -o flock)");
+  }
+}
+
+RunLock::~RunLock() {
+  close(fd_);
+}
+
+fs::path run_lock_file(const fs::path& run_dir) {
+  return run_dir.parent_path() / (run_dir.filename().string() + ".lock");
+}
 
 nlohmann::json run_realization(const Configuration& config, const std::filesystem::path& dir,
                                const RealizationOptions& options) {
@@ -143,8 +188,9 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
   settings["run"].erase("out");
   ExperimentState resume_from;
   double wall_before = 0.0;  // of the process(es) before a resume
+  FileLengths checkpoint_lengths;
   if (options.resume)
-    resume_from = restore_checkpoint(dir, settings, *engine, wall_before);
+    resume_from = restore_checkpoint(dir, settings, *engine, wall_before, checkpoint_lengths);
   else
     write_file_atomically(dir / "config.ini",
                           "# clogsim " + std::string(kVersion) + " resolved configuration\n" + ini);
@@ -195,6 +241,15 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
     }
     return j;
   };
+  if (options.resume) {
+    // The summary goes back to the checkpoint before the files do: the one there may say
+    // "complete" (a run killed between its last summary and the removal of its checkpoint, or
+    // resumed by mistake), and a kill before this process's first report would leave it beside
+    // the cut files, where a sweep would take the run for done. (Written as RunWriter does.)
+    last = progress_at(resume_from, config.run.duration);
+    write_file_atomically(dir / "summary.json", summary().dump(2) + "\n");
+    cut_to_checkpoint(checkpoint_lengths);
+  }
   struct Tracker final : ExperimentObserver {
     RunWriter& w;
     ExperimentProgress& last;

@@ -44,6 +44,32 @@ class CheckpointDamaged : public SettingsError {
   using SettingsError::SettingsError;
 };
 
+/// One process per run folder: two processes that resume the same folder (a `clogsim run
+/// --resume` beside a sweep, or the same command started twice) would cut each other's files back
+/// to the checkpoint and interleave their lines. An flock, released when the process ends however
+/// it ends (on a shared file system, as far as it supports locks: NFS does, through fcntl locks).
+/// Also guards the moment a sweep scans its folders and writes results.csv.
+class RunLock {
+ public:
+  /// `wait`: block until the lock is free (for the short write of results.csv), instead of
+  /// returning at once with held() false. Throws std::runtime_error if the file cannot be opened
+  /// or its file system has no locks.
+  explicit RunLock(const std::filesystem::path& path, bool wait = false);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_;
+  bool held_ = false;
+};
+
+/// The lock file of the run in folder `run_dir` (given without a trailing slash): <run_dir>.lock
+/// beside it, i.e. runs/<name>.lock in a sweep, so that a sweep and `clogsim run --resume` of one
+/// of its folders exclude each other. (Not inside the folder: a sweep removes a folder it redoes.)
+std::filesystem::path run_lock_file(const std::filesystem::path& run_dir);
+
 /// Throws SettingsError for bad settings (before anything is written but the folder), and with
 /// `resume` for a checkpoint that is missing or cannot be read; CheckpointDamaged for a damaged
 /// one, CheckpointMismatch for one of another configuration.

@@ -9,6 +9,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "core/version.hpp"
 #include "tools/command_line.hpp"
@@ -47,6 +48,18 @@ std::string default_out(std::uint64_t seed) {
   const std::time_t now = std::time(nullptr);
   std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
   return std::string("runs/") + buf + "-" + std::to_string(seed);
+}
+
+// Holds the lock of the run folder `dir` (the one a sweep's realization holds, runs/<name>.lock)
+// while this process resumes it, or refuses: a second process resuming the same folder would cut
+// back the files this one writes, and its summary would describe neither run.
+std::unique_ptr<RunLock> lock_run_folder(const fs::path& dir) {
+  const fs::path file = run_lock_file(fs::canonical(dir));  // the same file by any path to it
+  auto lock = std::make_unique<RunLock>(file);
+  if (!lock->held())
+    throw SettingsError("--resume " + dir.string() + ": another process is running it (it holds " +
+                        file.string() + "): resume it once that one has ended");
+  return lock;
 }
 
 }  // namespace
@@ -90,6 +103,7 @@ int run_command(const std::vector<std::string>& args) {
                                                        {"frames", "run.frames"},
                                                        {"out", "run.out"}};
   fs::path resume;
+  std::unique_ptr<RunLock> lock;  // of the folder resumed, until the run ends
   if (vm.count("resume")) {
     const std::string refused = "--resume takes every setting from DIR/config.ini: drop ";
     if (vm.count("config")) throw SettingsError(refused + "the config file");
@@ -100,6 +114,7 @@ int run_command(const std::vector<std::string>& args) {
     if (!fs::exists(resume / "config.ini"))
       throw SettingsError("--resume " + resume.string() +
                           ": no config.ini there (not a run folder)");
+    lock = lock_run_folder(resume);
     config.registry.load_ini(resume / "config.ini");
   }
   if (vm.count("config")) config.registry.load_ini(vm["config"].as<std::string>());

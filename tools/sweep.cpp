@@ -13,8 +13,6 @@
 // it.
 #include "tools/sweep.hpp"
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -93,42 +91,6 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) {
   g_stop = true;
 }
-
-/// One process per realization: two sweeps into one DIR (the same command started twice, a
-/// re-queued Slurm task beside the one still running, shards of different N) would otherwise
-/// resume from each other's checkpoints, or clear each other's folders, and interleave their
-/// files. An flock on runs/<name>.lock, released when the process ends however it ends (on a
-/// shared file system, as far as it supports locks: NFS does, through fcntl locks); and, for the
-/// moment of a scan and write of results.csv, one on runs/results.csv.lock.
-class RunLock {
- public:
-  /// `wait`: block until the lock is free (for the short write of results.csv), instead of
-  /// returning at once with held() false.
-  explicit RunLock(const fs::path& path, bool wait = false)
-      : fd_(open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
-    if (fd_ < 0)
-      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-    // A stop signal (its handler is installed without SA_RESTART) interrupts a blocking wait:
-    // wait on, since the write it guards is short and the stop is honoured right after it.
-    do held_ = flock(fd_, wait ? LOCK_EX : LOCK_EX | LOCK_NB) == 0;
-    while (!held_ && errno == EINTR);
-    if (!held_ && errno != EWOULDBLOCK) {  // not "held by another": no locks here at all
-      const std::string why = std::strerror(errno);
-      close(fd_);
-      throw std::runtime_error("cannot lock " + path.string() + ": " + why +
-                               " (the sweep folder must be on a file system with flock, e.g. "
-                               "Lustre mounted with -o flock)");
-    }
-  }
-  ~RunLock() { close(fd_); }
-  RunLock(const RunLock&) = delete;
-  RunLock& operator=(const RunLock&) = delete;
-  bool held() const { return held_; }
-
- private:
-  int fd_;
-  bool held_ = false;
-};
 
 }  // namespace
 
@@ -417,7 +379,10 @@ int run_sweep_item(const SweepPlan& plan, const SweepItem& item, const fs::path&
   const fs::path run = dir / "runs" / item.name;
   try {
     fs::create_directories(dir / "runs");
-    const fs::path lock_file = dir / "runs" / (item.name + ".lock");
+    // One process per realization (RunLock): two sweeps into one DIR (the same command started
+    // twice, a re-queued Slurm task beside the one still running, shards of different N) would
+    // otherwise resume from each other's checkpoints, or clear each other's folders.
+    const fs::path lock_file = run_lock_file(run);
     const RunLock lock(lock_file);
     if (!lock.held()) {
       std::fprintf(stderr,

@@ -2,8 +2,12 @@
 // stopped after its first checkpoint and continued from it leaves the same egress.csv,
 // arches.jsonl, trajectory.xyz and summary (but the wall time) as a run that was not stopped;
 // --resume refuses other settings, a folder without a checkpoint and a damaged checkpoint, and
-// takes a setting that a checkpoint does not name at its default.
+// takes a setting that a checkpoint does not name at its default; a resume puts summary.json back
+// to the checkpoint before it cuts the files, and refuses a folder that another process holds.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -139,6 +143,91 @@ TEST(RunResume, RefusesWhatItCannotContinue) {
             std::string::npos);
   std::ofstream(dir / kCheckpointFile) << "not cbor";
   EXPECT_NE(refusal({"--resume", dir.string(), "-q"}).find("is damaged"), std::string::npos);
+}
+
+// Copies the run's checkpoint to `copy` at the first frame after `at` seconds.
+struct KeepCheckpoint final : ExperimentObserver {
+  fs::path dir, copy;
+  double at = 0.0;
+  void on_frame(double t, const std::vector<DiskState>&) override {
+    if (t >= at && !fs::exists(copy)) fs::copy_file(dir / kCheckpointFile, copy);
+  }
+};
+
+// Throws at the first frame: as a kill of the process before its first report would.
+struct Killed {};
+struct KillAtFirstFrame final : ExperimentObserver {
+  void on_frame(double, const std::vector<DiskState>&) override { throw Killed{}; }
+};
+
+// A complete run whose checkpoint is still there (killed between its last summary and the removal
+// of the checkpoint) is resumed and killed before its first report: its summary.json said
+// "complete" beside egress.csv and arches.jsonl cut back to the checkpoint, and a sweep took the
+// run for done. It must say what it said at the checkpoint.
+TEST(RunResume, AResumeKilledBeforeItsFirstReportLeavesNoCompleteSummary) {
+  const fs::path base = fs::temp_directory_path() / "clogsim_run_resume_summary";
+  const fs::path run = base / "run";
+  fs::remove_all(base);
+  Configuration config;
+  configure(config, run);
+  KeepCheckpoint keep;
+  keep.dir = run;
+  keep.copy = base / kCheckpointFile;
+  keep.at = 1.5;  // after the checkpoint at 1 s
+  RealizationOptions options;
+  options.frames = &keep;
+  ASSERT_FALSE(run_realization(config, run, options)["interrupted"].get<bool>());
+  ASSERT_TRUE(fs::exists(keep.copy));
+  fs::copy_file(keep.copy, run / kCheckpointFile);
+  const std::string egress = slurp(run / "egress.csv");
+
+  KillAtFirstFrame kill;
+  RealizationOptions resume;
+  resume.resume = true;
+  resume.frames = &kill;
+  EXPECT_THROW(run_realization(config, run, resume), Killed);
+  ASSERT_LT(slurp(run / "egress.csv").size(), egress.size()) << "egress.csv was not cut back";
+  const nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
+  EXPECT_FALSE(s.value("complete", false) && !s.value("interrupted", true))
+      << "a sweep takes this run for done:\n"
+      << s.dump(2);
+  EXPECT_EQ(s["duration"].get<double>(), 1.0) << "not the summary of the checkpoint's instant";
+  fs::remove_all(base);
+}
+
+// Two processes that resume one folder cut back each other's files: a second is refused while
+// the first holds the folder's lock (the sweep's runs/<name>.lock), and the folder is untouched.
+TEST(RunResume, RefusesAFolderThatAnotherProcessHolds) {
+  const fs::path tmp = fs::canonical(fs::temp_directory_path());
+  const fs::path dir = tmp / "clogsim_run_resume_locked";
+  const fs::path lock_file = tmp / "clogsim_run_resume_locked.lock";
+  fs::remove_all(dir);
+  Configuration config;
+  configure(config, dir);
+  std::atomic<bool> stop{false};
+  StopAt stopper;
+  stopper.at = 1.5;
+  stopper.flag = &stop;
+  RealizationOptions options;
+  options.stop = &stop;
+  options.frames = &stopper;
+  ASSERT_TRUE(run_realization(config, dir, options)["interrupted"].get<bool>());
+  const std::string egress = slurp(dir / "egress.csv"), summary = slurp(dir / "summary.json");
+
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);  // another process resuming it
+  const std::string held = "another process is running it (it holds " + lock_file.string() + ")";
+  for (const std::string& path : {dir.string(), dir.string() + "/"}) {
+    const std::string said = refusal({"--resume", path, "-q"});
+    EXPECT_NE(said.find(held), std::string::npos) << said;
+  }
+  EXPECT_EQ(slurp(dir / "egress.csv"), egress);
+  EXPECT_EQ(slurp(dir / "summary.json"), summary);
+  close(fd);
+  EXPECT_EQ(run_command({"--resume", dir.string(), "-q"}), 0) << "once the other has ended";
+  fs::remove_all(dir);
+  fs::remove(lock_file);
 }
 
 }  // namespace
