@@ -234,7 +234,11 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
       }
       if (flow) last_exit = t;
     }
-    release_waiting(engine);
+    // The queue is tried at exits and at the protocol's own instants, not at a frame alone: frames
+    // are output, and each try takes a new index of the re-injection stream.
+    const bool frame_only =
+        exits.empty() && t >= target && t_frame < std::min({t_kick, t_clog, t_report, t_end});
+    if (!frame_only) release_waiting(engine);
     if (t < target) continue;  // stopped early (exits, a stop request): the instant is ahead
     if (target == t_frame) {
       observer.on_frame(t - t0, states(engine));

@@ -132,6 +132,29 @@ TEST(ExperimentResume, TopReinjectionWaitsOutsideAndContinuesBitForBit) {
   EXPECT_EQ(again.exits_original + again.exits_added, full.exits_original + full.exits_added);
 }
 
+// Frames are output only, with disks waiting at the top too: the same run with a frame every
+// 0.05 s gives the same exits. (Each frame instant used to try the queue once more, taking a new
+// index of the re-injection stream and placing waiting disks at other times and places.)
+TEST(ExperimentResume, FramesDoNotChangeTopReinjection) {
+  ExperimentSettings s = small_silo();
+  s.reinjection = "top";
+  s.silo.width = 0.6;
+  std::vector<ExitRecord> exits[2];
+  long waited = 0;
+  for (int k = 0; k < 2; ++k) {
+    Experiment ex(s, 11);
+    EdmdEngine engine(ex.scene(), EdmdSettings{});
+    Recorder rec;
+    rec.engine = &engine;
+    const ExperimentResult r = ex.run(engine, 3.0, rec, nullptr, k == 0 ? 0.0 : 0.05);
+    exits[k] = rec.exits;
+    waited = std::max(waited, r.max_waiting);
+  }
+  EXPECT_GT(waited, 0) << "no disk had to wait: the queue was not exercised";
+  ASSERT_EQ(exits[0].size(), exits[1].size());
+  for (std::size_t i = 0; i < exits[0].size(); ++i) expect_same(exits[0][i], exits[1][i]);
+}
+
 // The settling is reported every 0.1 s of simulated time (for the progress bar), in stretches
 // of engine.advance() that leave the events as one advance to settle_time would.
 TEST(ExperimentSettling, ReportedEveryTenthOfASecondWithTheEventsOfOneAdvance) {
