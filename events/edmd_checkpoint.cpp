@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "events/edmd_engine.hpp"
+#include "geometry/contact_time.hpp"
 
 namespace clogsim {
 
@@ -132,6 +133,14 @@ nlohmann::json EdmdEngine::save_state() const {
             {"rolling_groups", audit_rolling_groups_},
             {"rolling_seconds", audit_rolling_seconds_}}},
           {"sleep_retry_at", retry_at_},
+          {"pile_check",
+           {{"next", next_pile_check_ == geometry::kNever ? nlohmann::json(nullptr)
+                                                          : nlohmann::json(next_pile_check_)},
+            {"changed", pile_changed_},
+            {"wait_until", pile_wait_until_},
+            {"checks", pile_checks_},
+            {"unbalanced", pile_unbalanced_},
+            {"woken", pile_woken_}}},
           {"forced_unsupported_frozen",
            {{"since", forced_since_},
             {"seconds", forced_unsupported_seconds_},
@@ -267,6 +276,33 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
         if (!(t >= 0.0 && t <= time + settings_.sleep_retry))
           refuse("sleep_retry_at holds " + std::to_string(t) + " at t = " + std::to_string(time));
     }
+    // edmd.pile_check (none before 2026-12-24's third session: off, as its default)
+    double pile_next = settings_.pile_check > 0.0 ? time + settings_.pile_check : geometry::kNever;
+    bool pile_changed = false;
+    long long pile_checks = 0, pile_unbalanced = 0, pile_woken = 0;
+    std::vector<double> pile_wait(disks_.size(), 0.0);
+    if (s.contains("pile_check")) {
+      const nlohmann::json& p = s.at("pile_check");
+      pile_wait = p.at("wait_until").get<std::vector<double>>();
+      one_per_disk("pile_check.wait_until", pile_wait.size());
+      for (double t : pile_wait)  // (a wait starts at most now and lasts pile_check_wait)
+        if (!(t >= 0.0 && t <= time + settings_.pile_check_wait))
+          refuse("pile_check.wait_until holds " + std::to_string(t) +
+                 " at t = " + std::to_string(time));
+      pile_next = p.at("next").is_null() ? geometry::kNever : p.at("next").get<double>();
+      pile_changed = p.at("changed").get<bool>();
+      pile_checks = p.at("checks").get<long long>();
+      pile_unbalanced = p.at("unbalanced").get<long long>();
+      pile_woken = p.at("woken").get<long long>();
+      const bool on = settings_.pile_check > 0.0;
+      if (on ? !(pile_next >= time && pile_next <= time + settings_.pile_check)
+             : pile_next != geometry::kNever)
+        refuse("pile_check.next is " + std::to_string(pile_next) +
+               " at t = " + std::to_string(time) +
+               " with edmd.pile_check = " + std::to_string(settings_.pile_check));
+    } else if (settings_.pile_check > 0.0) {
+      mismatch("the state was saved by an engine without edmd.pile_check");
+    }
     std::array<long long, kRollingClasses> rolling_groups{};
     std::array<double, kRollingClasses> rolling_seconds{};
     if (s.contains("balance_audit")) {
@@ -328,6 +364,12 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     audit_seconds_ = audit_seconds;
     unbalanced_class_ = std::move(audit_class);
     retry_at_ = std::move(retry_at);
+    next_pile_check_ = pile_next;
+    pile_changed_ = pile_changed;
+    pile_wait_until_ = std::move(pile_wait);
+    pile_checks_ = pile_checks;
+    pile_unbalanced_ = pile_unbalanced;
+    pile_woken_ = pile_woken;
     audit_rolling_groups_ = rolling_groups;
     audit_rolling_seconds_ = rolling_seconds;
     forced_since_ = std::move(since);

@@ -49,7 +49,10 @@
 //    set of forces holds all its members at once under the weight of the awake disks touching
 //    it, and the sleeping pile under it can take that load (else the sleepers it touches wake, or
 //    the pile's unsupported forced sleepers if it does not stand even without the group);
-//    linear feasibility problems solved by GLPK (group_statics.hpp). An awake disk hitting
+//    linear feasibility problems solved by GLPK (group_statics.hpp). edmd.pile_check (default 0:
+//    off) instead tests the whole sleeping pile every pile_check seconds (when it has changed):
+//    the sleepers that need a residual force to stand, and those they touch, wake and may not
+//    sleep in a group for pile_check_wait (edmd_pile_check.cpp). An awake disk hitting
 //    a sleeper with normal speed below wake_speed sees an immovable body (inv_mass = inv_inertia =
 //    0); above it the sleeper wakes and the collision is ordinary. When a disk wakes or is moved by
 //    place_disk, every sleeper touching it that is no longer statically supported by walls, corners
@@ -432,6 +435,14 @@ std::vector<int> EdmdEngine::advance(double t_end) {
       break;
     }
     const int id = queue_.top();
+    // A pile check (edmd.pile_check) before any later event; an event at its very time first.
+    // Not past an exit: advance() returns there, and the next call runs it.
+    if (next_pile_check_ <= t_end && exits.empty() &&
+        (id < 0 || next_pile_check_ < queue_.event(id).time)) {
+      time_ = std::max(time_, next_pile_check_);
+      check_pile();
+      continue;
+    }
     if (id < 0) break;
     prefetch(&disks_[id]);  // the event's own disk (ev.disk == id): its miss overlaps the event's
     const Event ev = queue_.event(id);

@@ -8,6 +8,7 @@
 #include <boost/container/small_vector.hpp>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -165,6 +166,7 @@ class EdmdEngine final : public Engine {
   double balance_tilt() const;
   int rolling_class(const boost::container::small_vector<int, 256>& members,
                     const boost::container::small_vector<int, 16>& riders) const;
+  void check_pile();
   void wake_cascade(std::vector<int> sources);
   void wake(int i, std::vector<int>& woken);
   void stall_guard(const Event& ev);
@@ -249,6 +251,13 @@ class EdmdEngine final : public Engine {
   // edmd.sleep_retry: the time before which each disk does not try to sleep again (a group it was
   // in was refused by group_balance; 0 if none)
   std::vector<double> retry_at_;
+  // edmd.pile_check: the time of the next check (+inf: off); whether a disk fell asleep or woke
+  // since a check found the pile standing; checks solved, sleepers found needing a residual, and
+  // the disks woken for it (they and the sleepers they touch)
+  double next_pile_check_ = std::numeric_limits<double>::infinity();
+  std::vector<double> pile_wait_until_;  // edmd.pile_check_wait: no sleep group before this time
+  bool pile_changed_ = false;
+  long long pile_checks_ = 0, pile_unbalanced_ = 0, pile_woken_ = 0;
   long long energy_gains_ = 0;        // collisions the energy audit flagged (audit_energy)
   double largest_energy_gain_ = 0.0;  // their largest gain beyond the allowance [J]
 };

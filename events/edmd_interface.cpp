@@ -60,7 +60,8 @@ void EdmdEngine::place_disk(int id, const Vec2& position) {
   d.omega = 0.0;
   d.reported = false;
   d.last_collision = -1e300;
-  retry_at_[id] = 0.0;  // a wait of edmd.sleep_retry belonged to a group at its old place
+  retry_at_[id] = 0.0;  // waits of edmd.sleep_retry and pile_check_wait belonged to its old place
+  pile_wait_until_[id] = 0.0;
   ++d.count;
   unlink(id);
   link(id, cell_of(d.pos));
@@ -182,6 +183,9 @@ nlohmann::json EdmdEngine::counters() const {
           {"balance_audit_seconds", audit_seconds},
           {"balance_audit_rolling_groups", audit_rolling_groups_},
           {"balance_audit_rolling_seconds", rolling_seconds},
+          {"pile_checks", pile_checks_},
+          {"pile_check_unbalanced", pile_unbalanced_},
+          {"pile_check_woken", pile_woken_},
           {"energy_gains", energy_gains_},
           {"largest_energy_gain", largest_energy_gain_},
           {"asleep_now", asleep},

@@ -45,6 +45,13 @@ void EdmdSettings::describe(SettingsRegistry& r) {
         "with group_balance: the members of a refused group do not start a group again for this "
         "long (0: at every slow collision)",
         {0.0, kInf, false, true});
+  r.add("edmd.pile_check", &pile_check, "s",
+        "every this many seconds, test the whole sleeping pile for static equilibrium; the "
+        "sleepers it cannot hold and those they touch wake (0: off)",
+        {0.0, kInf, false, true});
+  r.add("edmd.pile_check_wait", &pile_check_wait, "s",
+        "the disks a pile check wakes neither start nor join a sleep group for this long",
+        {0.0, kInf, false, true});
   r.add("edmd.tc", &tc, "s",
         "TC model: a collision is elastic if either disk collided less than tc ago (0: off)",
         {0.0, kInf, false, true});
@@ -85,6 +92,8 @@ void EdmdSettings::validate_settings() const {
   finite(tc, "tc");
   finite(balance_rolling, "balance_rolling");
   finite(sleep_retry, "sleep_retry");
+  finite(pile_check, "pile_check");
+  finite(pile_check_wait, "pile_check_wait");
   finite(tc_speed, "tc_speed");
   finite(lift_speed, "lift_speed");
   finite(cell_factor, "cell_factor");

@@ -85,6 +85,19 @@ struct EdmdSettings {
   /// t = 4 s on validation/paper/edmd-sweep-v2/pile-120.json.)
   double sleep_retry = 1e-3;
 
+  /// [s] Pile check: every pile_check seconds the whole sleeping pile is tested for static
+  /// equilibrium at once (one set of contact forces inside the Coulomb cones balancing every
+  /// sleeper's weight and torque; group_statics.hpp, pile_imbalance). The sleepers that need a
+  /// residual force to stand, and the sleepers they touch, wake, and may not fall asleep as a
+  /// group for pile_check_wait (a forced sleep still may). Skipped when nothing fell asleep or
+  /// woke since a check found the pile standing. 0: off (edmd_pile_check.cpp).
+  double pile_check = 0.0;
+
+  /// [s] How long the disks a pile check wakes neither start nor join a sleep group. Stopped again
+  /// sooner, a pile that should fall creeps instead: the leaning pair of test_edmd_support.cpp
+  /// comes apart with 2e-3 s or more, and moves 0.07 mm in 1 s with 1e-3 s.
+  double pile_check_wait = 3e-3;
+
   /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
   /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked
   /// packing (gap / speed ~ 1e-9 m / 1e-3 m/s), or the packing cannot cool.

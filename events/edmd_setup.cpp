@@ -89,6 +89,8 @@ EdmdEngine::EdmdEngine(const Scene& scene, const EdmdSettings& settings)
   unbalanced_since_.assign(n, -1.0);
   unbalanced_class_.assign(n, -1);
   retry_at_.assign(n, 0.0);
+  pile_wait_until_.assign(n, 0.0);
+  if (settings_.pile_check > 0.0) next_pile_check_ = settings_.pile_check;
   for (int i = 0; i < n; ++i) {
     const DiskProperties& p = scene.disks[i];
     const DiskState& s = scene.initial[i];

@@ -22,6 +22,7 @@ void EdmdEngine::fall_asleep(int i) {
   d.omega = 0.0;
   ++d.count;
   ++sleeps_;
+  pile_changed_ = true;
   queue_.clear(i);
 }
 
@@ -68,7 +69,8 @@ void EdmdEngine::try_sleep(int i) {
   const bool lifted = lift_disk_ == i;
   lift_disk_ = -1;
   if (d0.asleep || !sleeping_on()) return;
-  if (time_ < retry_at_[i]) return;  // (edmd.sleep_retry, after a refusal by group_balance)
+  if (time_ < retry_at_[i]) return;         // (edmd.sleep_retry, after a refusal by group_balance)
+  if (time_ < pile_wait_until_[i]) return;  // (edmd.pile_check_wait)
   const Vec2 own = lifted ? velocity_at(d0, time_) - lift_delta_ : velocity_at(d0, time_);
   if (!(own.norm() < settings_.sleep_speed &&
         std::abs(d0.omega) * d0.radius < settings_.sleep_speed))
@@ -86,7 +88,8 @@ void EdmdEngine::try_sleep(int i) {
     for_neighbour_disks(d.cell, [&](int j) {
       const Disk& o = disks_[j];
       if (static_cast<int>(group.size()) >= settings_.sleep_group) return;
-      if (mark_[j] == stamp_ || o.asleep || !slow(o)) return;  // (i itself is marked)
+      // (i itself is marked; a disk a pile check woke joins no group for a while)
+      if (mark_[j] == stamp_ || o.asleep || !slow(o) || time_ < pile_wait_until_[j]) return;
       if (touching(d, p, o)) {
         mark_[j] = stamp_;
         group.push_back(j);
@@ -378,6 +381,7 @@ void EdmdEngine::wake(int i, std::vector<int>& woken) {
   d.omega = 0.0;
   ++d.count;
   ++wakes_;
+  pile_changed_ = true;
   if (forced_since_[i] >= 0.0) {
     forced_unsupported_seconds_ += time_ - forced_since_[i];
     forced_unsupported_longest_ = std::max(forced_unsupported_longest_, time_ - forced_since_[i]);

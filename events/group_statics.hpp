@@ -1,7 +1,8 @@
 // Joint static equilibrium of a group of rigid disks resting on immovable bodies and on each
 // other: can contact forces inside the Coulomb cones hold every disk of the group at rest at once?
-// The sleeping code asks it of a sleep group (edmd.group_balance, edmd_sleep.cpp); it is a linear
-// feasibility problem, solved with GLPK's simplex.
+// The sleeping code asks it of a sleep group (edmd.group_balance, edmd_sleep.cpp), and of the whole
+// sleeping pile with residual forces (edmd.pile_check, edmd_pile_check.cpp); linear problems,
+// solved with GLPK's simplex.
 #pragma once
 
 #include <vector>
@@ -31,5 +32,17 @@ struct StaticContact {
 /// non-finite input.
 bool group_in_balance(const std::vector<StaticContact>& contacts, const std::vector<double>& weight,
                       const Vec2& up, double mu, double tilt);
+
+/// The same problem for a whole sleeping pile, with a residual force (x, y) and torque excess
+/// allowed on every disk, the total of their magnitudes (L1) as small as it can be: per disk the
+/// residual it needs, |r_x| + |r_y| + the torque excess beyond tilt sum N, in the weights' unit.
+/// All zero (up to the simplex's tolerance, 1e-7 of the largest weight) where the pile stands;
+/// elsewhere the residual sits where the least of it does (the L1 optimum is sparse, and among
+/// disks that could share it, which one carries it is the simplex's choice, deterministic for the
+/// same input). A failure of the simplex itself (never seen) answers every disk's whole weight.
+/// Same arguments and refusals as group_in_balance.
+std::vector<double> pile_imbalance(const std::vector<StaticContact>& contacts,
+                                   const std::vector<double>& weight, const Vec2& up, double mu,
+                                   double tilt);
 
 }  // namespace clogsim

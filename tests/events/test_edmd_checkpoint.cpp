@@ -42,22 +42,31 @@ std::unique_ptr<EdmdEngine> run(const Scene& s, const EdmdSettings& set, int sto
   return eng;
 }
 
-// Also with edmd.audit_balance, whose sleepers' times (balance_audit_seconds) span the stop, and
-// with edmd.group_balance, whose refused groups wait (edmd.sleep_retry) across it.
+// Also with edmd.audit_balance, whose sleepers' times (balance_audit_seconds) span the stop, with
+// edmd.group_balance, whose refused groups wait (edmd.sleep_retry) across it, and with
+// edmd.pile_check, whose next check and waits do.
 TEST(EdmdCheckpoint, RestoredRunContinuesBitForBit) {
   const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
-  for (int mode = 0; mode < 3; ++mode) {
+  for (int mode = 0; mode < 4; ++mode) {
     const bool audit = mode == 1;
     EdmdSettings set;
     set.audit_balance = audit;
     set.group_balance = mode == 2;
     set.sleep_retry = 0.05;  // (long enough to span a stop)
+    if (mode == 3) {
+      set.pile_check = 0.03;  // (not a divisor of the stops' times)
+      set.pile_check_wait = 4e-3;
+    }
     const auto whole = run(s, set, -1);
     EXPECT_GT(whole->counters()["sleeps"].get<long long>(), 0);
     EXPECT_GT(whole->counters()["elastic_tc"].get<long long>(), 0);
     EXPECT_EQ(whole->counters()["balance_audit_disks"].get<long long>() > 0, audit);
     if (mode == 2) {
       EXPECT_GT(whole->counters()["unbalanced_groups"].get<long long>(), 0);
+    }
+    EXPECT_EQ(whole->counters()["pile_checks"].get<long long>() > 0, mode == 3);
+    if (mode == 3) {
+      EXPECT_GT(whole->counters()["pile_check_woken"].get<long long>(), 0);
     }
     for (int stop_at : {2, 5}) {  // among sleeping kicked disks; after the opening
       const auto resumed = run(s, set, stop_at);
@@ -126,6 +135,33 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   nlohmann::json waiting = state;
   waiting["sleep_retry_at"][2] = 1e9;
   EXPECT_NE(refusal(s, set, waiting).find("sleep_retry_at holds"), std::string::npos);
+  // edmd.pile_check: a next check or a wait out of reach, a check pending with the check off, a
+  // wait array of the wrong length; a state from before the check resumes with it off only.
+  EdmdSettings checking = set;
+  checking.pile_check = 0.01;
+  EdmdEngine checked(s, checking);
+  checked.advance(0.2);
+  const nlohmann::json cs = checked.save_state();
+  EXPECT_EQ(refusal(s, checking, cs), "accepted");
+  nlohmann::json far = cs;
+  far["pile_check"]["next"] = 5.0;
+  EXPECT_NE(refusal(s, checking, far).find("pile_check.next is"), std::string::npos);
+  nlohmann::json pending = state;
+  pending["pile_check"]["next"] = 0.3;
+  EXPECT_NE(refusal(s, set, pending).find("pile_check.next is"), std::string::npos);
+  nlohmann::json late = cs;
+  late["pile_check"]["wait_until"][1] = 1.0;
+  EXPECT_NE(refusal(s, checking, late).find("pile_check.wait_until holds"), std::string::npos);
+  nlohmann::json short_wait = cs;
+  short_wait["pile_check"]["wait_until"].erase(0);
+  EXPECT_NE(refusal(s, checking, short_wait).find("pile_check.wait_until has"), std::string::npos);
+  nlohmann::json before_check = state;
+  before_check.erase("pile_check");
+  EXPECT_EQ(refusal(s, set, before_check), "accepted");
+  nlohmann::json before_check_on = cs;
+  before_check_on.erase("pile_check");
+  EXPECT_NE(refusal(s, checking, before_check_on).find("without edmd.pile_check"),
+            std::string::npos);
   // A state of group_balance's earlier test (before edmd.sleep_retry) is another run.
   EdmdSettings balance = set;
   balance.group_balance = true;

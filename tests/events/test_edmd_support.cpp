@@ -313,6 +313,43 @@ TEST(EdmdSupport, APileThatCannotStandWithoutTheGroupWakesItsForcedSleepers) {
   }
 }
 
+// edmd.pile_check tests the whole sleeping pile at regular times. The leaning pair falls asleep
+// in place by the default rule; checked every 10 ms, the pile is found not to stand, both disks
+// wake (the unbalanced one and the sleeper it touches), and, kept from sleeping for 3 ms, the
+// pair comes apart as without sleeping. A disk on a floor stands: one check, after it fell asleep,
+// and never woken. Off, no check is made.
+TEST(EdmdSupport, ThePileCheckWakesAPileThatCannotStand) {
+  EdmdSettings set;
+  set.pile_check = 1e-2;  // (and pile_check_wait at its default, 3 ms)
+  const auto eng = one_second(leaning_pair(), set);
+  auto c = eng->counters();
+  EXPECT_GT(c["pile_checks"].get<long long>(), 0);
+  EXPECT_GT(c["pile_check_unbalanced"].get<long long>(), 0);
+  EXPECT_GE(c["pile_check_woken"].get<long long>(), 2);
+  EXPECT_NEAR(eng->state(1).position.y(), test::kRo, 1e-3 * test::kRo);
+  EXPECT_LT(eng->state(0).position.x(), -0.1);
+  // Woken for only 1 ms at a time, the pair creeps: 0.07 mm in 1 s (from 2 ms on, it comes
+  // apart as above; measured).
+  EdmdSettings brief = set;
+  brief.pile_check_wait = 1e-3;
+  const auto creeping = one_second(leaning_pair(), brief);
+  EXPECT_GT(creeping->counters()["pile_check_woken"].get<long long>(), 10);
+  EXPECT_LT(creeping->state(0).position.x(), -1e-5);
+  EXPECT_GT(creeping->state(0).position.x(), -1e-3);
+  const auto off = one_second(leaning_pair(), EdmdSettings{});
+  EXPECT_EQ(off->counters()["pile_checks"].get<long long>(), 0);
+  expect_pair_asleep_in_place(*off);
+  Scene floor;
+  floor.walls.push_back({{Vec2(-2.0, 0.0), Vec2(2.0, 0.0)}, false});
+  test::add_disk(floor, test::kRo, Vec2(0.0, test::kRo * (1.0 + 1e-8)));
+  const auto rest = one_second(floor, set);
+  c = rest->counters();
+  EXPECT_TRUE(rest->asleep(0));
+  EXPECT_EQ(c["pile_checks"].get<long long>(), 1);
+  EXPECT_EQ(c["pile_check_unbalanced"].get<long long>(), 0);
+  EXPECT_EQ(c["wakes"].get<long long>(), 0);
+}
+
 // edmd.audit_balance counts what group_balance would refuse, and changes nothing: on the leaning
 // pair (it falls asleep as a group that cannot stand) and on the dropped pair (disk 1 sleeps on a
 // carrier that cannot take its load) the events and end states are those without the audit; the

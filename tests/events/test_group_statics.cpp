@@ -1,7 +1,8 @@
 // group_in_balance (events/group_statics.hpp), the joint equilibrium of a sleep group, on
 // configurations whose answer is known by hand: one disk on a floor, on an incline (it rolls at
 // any friction), under a wedge (held only by friction's squeeze), and two disks, one resting on
-// the other and on a wall, that each stand when tested alone but together only from mu = 1.
+// the other and on a wall, that each stand when tested alone but together only from mu = 1; and
+// pile_imbalance, the least residual forces that hold a pile, on the same kind of cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,6 +90,35 @@ TEST(GroupStatics, TwoDisksThatStandAloneButNotTogether) {
   // on (bisection with scipy's linprog, HiGHS), the class 1e-2 to 1e-1 of the balance audit.
   EXPECT_FALSE(group_in_balance(pair, weight, kUp, 0.5, 0.0358));
   EXPECT_TRUE(group_in_balance(pair, weight, kUp, 0.5, 0.0366));
+}
+
+// pile_imbalance: the least residual (L1) that holds a pile. A disk on a floor needs none; one
+// with no contact needs its whole weight. On one contact tilted by 10 degrees, with friction
+// (mu = 0.5 > tan 10) the contact can balance the forces exactly and only the torque of the
+// tangential force, sin 10 times the weight, is left over; without friction the normal force alone
+// leaves at best tan 10 (minimise sin(10) N + |1 - cos(10) N| over N: N = 1 / cos 10). Residuals
+// scale with the weight. The leaning pair needs a residual at mu = 0.5 and none from mu = 1.
+TEST(GroupStatics, ThePileImbalanceIsTheLeastResidualThatHoldsIt) {
+  const double tol = 1e-9;
+  EXPECT_NEAR(pile_imbalance({{0, -1, kUp}}, {1.0}, kUp, 0.5, 0.0)[0], 0.0, tol);
+  EXPECT_NEAR(pile_imbalance({}, {2.0}, kUp, 0.5, 0.0)[0], 2.0, tol);
+  const double ten = 10.0 * kPi / 180.0;
+  const std::vector<StaticContact> incline{{0, -1, at_degrees(80.0)}};
+  EXPECT_NEAR(pile_imbalance(incline, {1.0}, kUp, 0.5, 0.0)[0], std::sin(ten), tol);
+  EXPECT_NEAR(pile_imbalance(incline, {3.0}, kUp, 0.5, 0.0)[0], 3.0 * std::sin(ten), tol);
+  EXPECT_NEAR(pile_imbalance(incline, {1.0}, kUp, 0.0, 0.0)[0], std::tan(ten), tol);
+  // A disk on the floor beside it is not charged for its neighbour.
+  const std::vector<StaticContact> two{{0, -1, at_degrees(80.0)}, {1, -1, kUp}};
+  const auto r2 = pile_imbalance(two, {1.0, 1.0}, kUp, 0.5, 0.0);
+  EXPECT_NEAR(r2[0], std::sin(ten), tol);
+  EXPECT_NEAR(r2[1], 0.0, tol);
+  const std::vector<StaticContact> pair{
+      {0, -1, kUp}, {1, 0, at_degrees(60.0)}, {1, -1, Vec2(-1.0, 0.0)}};
+  const auto at_half = pile_imbalance(pair, {1.0, 1.0}, kUp, 0.5, 0.0);
+  EXPECT_GT(at_half[0] + at_half[1], 1e-3);
+  for (double r : pile_imbalance(pair, {1.0, 1.0}, kUp, 1.01, 0.0)) EXPECT_NEAR(r, 0.0, tol);
+  EXPECT_TRUE(pile_imbalance({}, {}, kUp, 0.5, 0.0).empty());
+  EXPECT_THROW(pile_imbalance({{0, 2, kUp}}, {1.0, 1.0}, kUp, 0.5, 0.0), std::invalid_argument);
 }
 
 TEST(GroupStatics, BadInputIsRefused) {
