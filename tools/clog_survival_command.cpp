@@ -7,6 +7,7 @@
 // of its own) for up to --for seconds, or until the first disk leaves through the aperture: the
 // clog broke. The same state and kicks on the two engines separate how the engines hold an arch
 // from how they form one. One CSV row per trial, written as it ends.
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -121,8 +122,11 @@ Trial kick_clog(Engine& engine, const ExperimentSettings& s,
       const std::vector<int> out = engine.advance(target);
       if (out.empty()) continue;
       t.time = engine.time();
-      t.outcome =
-          passed_through_aperture(s.silo, engine.state(out.front()).position) ? "broke" : "escaped";
+      // Several disks may leave at one instant: the arch broke if any went through the aperture.
+      const bool through = std::any_of(out.begin(), out.end(), [&](int id) {
+        return passed_through_aperture(s.silo, engine.state(id).position);
+      });
+      t.outcome = through ? "broke" : "escaped";
       t.drift = drift();
       return t;
     }
