@@ -3,7 +3,10 @@
 //   egress.csv    t,id,species for every exit (one complete line per write, flushed)
 //   arches.jsonl  one JSON object per removed arch (one complete line per write, flushed)
 //   summary.json  rewritten atomically every simulated second with "complete": false, and a
-//                 last time at the end with "complete": true
+//                 last time when the process ends with "complete": true and "interrupted": true
+//                 or false. "complete" says the summary is final for this process, not that the
+//                 run reached its duration: a finished run is complete and not interrupted (as
+//                 sweeps and the analysis read it), a stopped one complete and interrupted.
 #pragma once
 
 #include <cstdio>
