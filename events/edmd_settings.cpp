@@ -110,6 +110,11 @@ void EdmdSettings::validate_settings() const {
   if (stall_events < 1) throw SettingsError("edmd.stall_events must be at least 1.");
   if (instant_collisions < 1) throw SettingsError("edmd.instant_collisions must be at least 1.");
   if (sleep_group < 1) throw SettingsError("edmd.sleep_group must be at least 1.");
+  // A shorter interval would add nothing to the clock at late times (t + pile_check == t): the
+  // event loop would check the pile at one instant for ever.
+  if (pile_check != 0.0 && pile_check < 1e-6)
+    throw SettingsError("edmd.pile_check = " + std::to_string(pile_check) +
+                        " s: give 0 (off) or at least 1e-6 s.");
   // A disk lifted off a sleeper lands back on it at up to lift_speed: faster than wake_speed,
   // every hop would wake its support, and the lift would undo the sleeping it serves.
   if (sleep_speed > 0 && lift_speed > wake_speed)

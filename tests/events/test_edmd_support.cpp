@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/settings.hpp"
 #include "events/edmd_engine.hpp"
 #include "tests/events/edmd_test_scenes.hpp"
 
@@ -348,6 +349,13 @@ TEST(EdmdSupport, ThePileCheckWakesAPileThatCannotStand) {
   EXPECT_EQ(c["pile_checks"].get<long long>(), 1);
   EXPECT_EQ(c["pile_check_unbalanced"].get<long long>(), 0);
   EXPECT_EQ(c["wakes"].get<long long>(), 0);
+  // An interval the clock cannot add at late times is refused (it would check for ever at one
+  // instant).
+  EdmdSettings tiny;
+  tiny.pile_check = 1e-17;
+  EXPECT_THROW(tiny.validate_settings(), SettingsError);
+  tiny.pile_check = 1e-6;
+  EXPECT_NO_THROW(tiny.validate_settings());
 }
 
 // edmd.audit_balance counts what group_balance would refuse, and changes nothing: on the leaning
