@@ -130,6 +130,8 @@ class EdmdEngine final : public Engine {
   void unlink(int i);
   template <class F>
   void for_neighbour_disks(int c, F&& f) const;
+  template <class Counts, class F>
+  void for_each_contact(int i, const Vec2& p, Counts&& counts, F&& f) const;
 
   // events
   void predict(int i);

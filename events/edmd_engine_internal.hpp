@@ -1,13 +1,16 @@
 // What the event-driven engine's source files share (not part of its interface): the loop over a
-// cell's 3x3 neighbourhood, a prefetch hint and the 17-digit format of its error messages.
+// cell's 3x3 neighbourhood, the contacts sleeping counts, a prefetch hint and the 17-digit format
+// of its error messages.
 // Included by events/edmd_*.cpp only.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <sstream>
 #include <string>
 
 #include "events/edmd_engine.hpp"
+#include "geometry/segment.hpp"
 
 namespace clogsim {
 namespace edmd_detail {
@@ -61,6 +64,30 @@ void EdmdEngine::for_neighbour_disks(int c, F&& f) const {
   }
   for (int k = 0; k < n; ++k)
     for (int j = first[k]; j >= 0; j = disks_[j].next) f(j);
+}
+
+// The contacts of disk i, at position p, that sleeping counts (the support test, the joint test,
+// the pile check): f(-1, n) for each live wall closer than contact_gap R, f(j, n) for each other
+// disk j that counts(j) accepts closer than contact_gap min(R_i, R_j); n is the unit vector from
+// the contact to i's centre. Walls first, then the disks in for_neighbour_disks's order.
+template <class Counts, class F>
+void EdmdEngine::for_each_contact(int i, const Vec2& p, Counts&& counts, F&& f) const {
+  const Disk& d = disks_[i];
+  for (int w : cells_[d.cell].walls) {
+    if (!wall_live_[w]) continue;
+    const Vec2 dr = p - closest_point(walls_[w].segment, p);
+    const double dist = dr.norm();
+    if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius) f(-1, dr / dist);
+  }
+  for_neighbour_disks(d.cell, [&](int j) {
+    if (j == i || !counts(j)) return;
+    const Disk& o = disks_[j];
+    const Vec2 dr = min_image(p - position_at(o, time_));
+    const double dist = dr.norm();
+    if (dist > 0.0 &&
+        dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius))
+      f(j, dr / dist);
+  });
 }
 
 }  // namespace clogsim

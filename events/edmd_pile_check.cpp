@@ -28,7 +28,6 @@
 #include "events/edmd_engine.hpp"
 #include "events/edmd_engine_internal.hpp"
 #include "events/group_statics.hpp"
-#include "geometry/segment.hpp"
 
 namespace clogsim {
 
@@ -48,25 +47,16 @@ void EdmdEngine::check_pile() {
   // The contacts supported() sees, each pair of sleepers once.
   std::vector<StaticContact> contacts;
   std::vector<double> weight;
-  for (std::size_t ia = 0; ia < sleepers.size(); ++ia) {
-    const Disk& d = disks_[sleepers[ia]];
+  for (std::size_t k = 0; k < sleepers.size(); ++k) {
+    const int ia = static_cast<int>(k);
+    const Disk& d = disks_[sleepers[k]];
     weight.push_back(d.mass);
-    for (int w : cells_[d.cell].walls) {
-      if (!wall_live_[w]) continue;
-      const Vec2 dr = d.pos - closest_point(walls_[w].segment, d.pos);
-      const double dist = dr.norm();
-      if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius)
-        contacts.push_back({static_cast<int>(ia), -1, dr / dist});
-    }
-    for_neighbour_disks(d.cell, [&](int j) {
-      if (slot[j] <= static_cast<int>(ia)) return;  // awake, itself, or counted from j
-      const Disk& o = disks_[j];
-      const Vec2 dr = min_image(d.pos - o.pos);
-      const double dist = dr.norm();
-      if (dist > 0.0 &&
-          dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius))
-        contacts.push_back({static_cast<int>(ia), slot[j], dr / dist});
-    });
+    for_each_contact(
+        sleepers[k], d.pos,
+        [&](int j) { return slot[j] > ia; },  // not awake, itself, or counted from j
+        [&](int j, const Vec2& n) {
+          contacts.push_back({ia, j < 0 ? -1 : slot[j], n});
+        });
   }
   double heaviest = 0.0;
   for (double w : weight) heaviest = std::max(heaviest, w);

@@ -177,25 +177,12 @@ bool EdmdEngine::supported(int i) const {
   const Vec2 p = position_at(d, time_);
   boost::container::small_vector<Vec2, 16> normals;  // no allocation for up to 16 contacts
   boost::container::small_vector<bool, 16> fixed;    // the contact is immovable (not a member)
-  for (int w : cells_[d.cell].walls) {
-    if (!wall_live_[w]) continue;
-    const Vec2 dr = p - closest_point(walls_[w].segment, p);
-    const double dist = dr.norm();
-    if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius) {
-      normals.push_back(dr / dist);
-      fixed.push_back(true);
-    }
-  }
-  for_neighbour_disks(d.cell, [&](int j) {
-    if (j == i || !(disks_[j].asleep || mark_[j] == stamp_)) return;
-    const Disk& o = disks_[j];
-    const Vec2 dr = min_image(p - position_at(o, time_));
-    const double dist = dr.norm();
-    if (dist - (d.radius + o.radius) < settings_.contact_gap * std::min(d.radius, o.radius)) {
-      normals.push_back(dr / dist);
-      fixed.push_back(o.asleep);
-    }
-  });
+  for_each_contact(
+      i, p, [&](int j) { return disks_[j].asleep || mark_[j] == stamp_; },
+      [&](int j, const Vec2& n) {
+        normals.push_back(n);
+        fixed.push_back(j < 0 || disks_[j].asleep);
+      });
   const Vec2 up = -gravity_.normalized();
   for (const Vec2& n : normals)
     if (n.dot(up) >= cos_support_angle_) return true;
@@ -283,26 +270,12 @@ EdmdEngine::Balance EdmdEngine::balance_of(const boost::container::small_vector<
   // the partner's index (-1: immovable) or skips it (-2).
   std::vector<StaticContact> contacts;
   auto contacts_of = [&](int a, int ia, auto other) {
-    const Disk& d = disks_[a];
-    const Vec2 p = position_at(d, time_);
-    for (int w : cells_[d.cell].walls) {
-      if (!wall_live_[w]) continue;
-      const Vec2 dr = p - closest_point(walls_[w].segment, p);
-      const double dist = dr.norm();
-      if (dist > 0.0 && dist - d.radius < settings_.contact_gap * d.radius)
-        contacts.push_back({ia, -1, dr / dist});
-    }
-    for_neighbour_disks(d.cell, [&](int j) {
-      if (j == a) return;
-      const Disk& o = disks_[j];
-      const Vec2 dr = min_image(p - position_at(o, time_));
-      const double dist = dr.norm();
-      if (dist == 0.0 ||  // (coincident centres: no normal; never in a valid state)
-          dist - (d.radius + o.radius) >= settings_.contact_gap * std::min(d.radius, o.radius))
-        return;
-      const int ib = other(j);
-      if (ib != -2) contacts.push_back({ia, ib, dr / dist});
-    });
+    for_each_contact(
+        a, position_at(disks_[a], time_), [](int) { return true; },
+        [&](int j, const Vec2& n) {
+          const int ib = j < 0 ? -1 : other(j);
+          if (ib != -2) contacts.push_back({ia, ib, n});
+        });
   };
   for (int a = 0; a < m; ++a)
     contacts_of(bodies[a], a, [&](int j) {
