@@ -73,10 +73,11 @@ void EdmdEngine::check_pile() {
   if (!any) return;  // it stands: pile_changed_ stays false until a disk sleeps or wakes
   // The sleepers touching an unbalanced one wake with it: the residual sits where the least of it
   // does, which need not be the disk that has to move first (the leaning pair's).
+  // (1: unbalanced; 2: touches one; the layer is taken from the unbalanced ones only.)
   for (const StaticContact& c : contacts)
     if (c.b >= 0 && (wakes[c.a] == 1 || wakes[c.b] == 1)) {
-      wakes[c.a] = wakes[c.a] == 1 ? 1 : 2;
-      wakes[c.b] = wakes[c.b] == 1 ? 1 : 2;
+      if (wakes[c.a] == 0) wakes[c.a] = 2;
+      if (wakes[c.b] == 0) wakes[c.b] = 2;
     }
   std::vector<int> sources;
   for (std::size_t k = 0; k < sleepers.size(); ++k)
