@@ -82,7 +82,9 @@ void RunWriter::on_arch(const ArchRecord& a) {
   //   wall_contacts ([[x, y], [x, y]]: the end disks' contact points on the left and right
   //   hopper walls), max_angle_deg (largest over the inner disks; null for fewer than three
   //   disks), weak (max_angle_deg > 180), and all (every disk at that instant: id, species, x,
-  //   y, radius), so that the scene can be drawn later.
+  //   y, radius, and its velocity vx, vy [m/s] and spin omega [rad/s]), so that the scene can be
+  //   drawn later and its statics tested with the moving disks told apart (an event-driven
+  //   sleeper, or a disk at rest, has all three exactly 0; tools/py/clog_statics.py).
   const auto& d = experiment_.disks();
   auto disk_json = [&](int id) {
     const auto& s = a.all[id];
@@ -119,7 +121,13 @@ void RunWriter::on_arch(const ArchRecord& a) {
     j["weak"] = angles.weak;
   }
   nlohmann::json all = nlohmann::json::array();
-  for (std::size_t id = 0; id < a.all.size(); ++id) all.push_back(disk_json(static_cast<int>(id)));
+  for (std::size_t id = 0; id < a.all.size(); ++id) {
+    nlohmann::json disk = disk_json(static_cast<int>(id));
+    disk["vx"] = a.all[id].velocity.x();
+    disk["vy"] = a.all[id].velocity.y();
+    disk["omega"] = a.all[id].omega;
+    all.push_back(std::move(disk));
+  }
   j["all"] = all;
   append(arches_, j.dump() + "\n");
 }

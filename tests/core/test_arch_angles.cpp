@@ -138,6 +138,10 @@ TEST(ArchAngles, RunWriterRecordsTheAnglesAndEveryDisk) {
   rec.all[1].position = Vec2(0.0, y + h);
   rec.all[2].position = Vec2(x, y);
   for (int k = 3; k < 10; ++k) rec.all[k].position = Vec2(0.1 * k - 0.6, 2.0);
+  for (int k = 0; k < 10; ++k) {  // distinct velocities and spins, each component its own
+    rec.all[k].velocity = Vec2(0.01 * k + 0.001, -0.02 * k - 0.003);
+    rec.all[k].omega = 0.5 * k - 1.7;
+  }
   ArchRecord none;
   none.index = 1;
   none.time = 10.0;
@@ -175,6 +179,9 @@ TEST(ArchAngles, RunWriterRecordsTheAnglesAndEveryDisk) {
     EXPECT_EQ(d["radius"].get<double>(), ex.disks().properties[id].radius);
     EXPECT_EQ(d["x"].get<double>(), rec.all[id].position.x());
     EXPECT_EQ(d["y"].get<double>(), rec.all[id].position.y());
+    EXPECT_EQ(d["vx"].get<double>(), rec.all[id].velocity.x());
+    EXPECT_EQ(d["vy"].get<double>(), rec.all[id].velocity.y());
+    EXPECT_EQ(d["omega"].get<double>(), rec.all[id].omega);
   }
   EXPECT_EQ(j["disks"].size(), 3u);
 

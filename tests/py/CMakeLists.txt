@@ -11,3 +11,6 @@ endforeach()
 # tools/py/pile_statics.py (the joint static test of a resting pile) on known scenes.
 add_test(NAME py_pile_statics COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_pile_statics.py -v)
 set_tests_properties(py_pile_statics PROPERTIES LABELS unit TIMEOUT 120)
+# tools/py/clog_statics.py (the least residual forces of a clogged state) on known scenes.
+add_test(NAME py_clog_statics COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_clog_statics.py -v)
+set_tests_properties(py_clog_statics PROPERTIES LABELS unit TIMEOUT 120)

@@ -47,14 +47,15 @@ def closest_on_segment(p, a, b):
     return a + t * ab
 
 
-def contacts(pos, rad, walls, gap):
-    """(a, b, normal on a from the contact): b = -1 for a wall or a corner."""
+def contacts(pos, rad, walls, gap, skin=0.0):
+    """(a, b, normal on a from the contact): b = -1 for a wall or a corner. `skin`: the walls'
+    own radius (Box2D's edges, box2d.edge_radius; 0 for the event-driven engine's)."""
     out = []
     for i in range(len(pos)):
         for a, b in walls:
             dr = pos[i] - closest_on_segment(pos[i], a, b)
             dist = np.linalg.norm(dr)
-            if dist > 0.0 and dist - rad[i] < gap * rad[i]:
+            if dist > 0.0 and dist - rad[i] - skin < gap * rad[i]:
                 out.append((i, -1, dr / dist))
     tree = cKDTree(pos)
     for i, j in sorted(tree.query_pairs(2.0 * rad.max() * (1.0 + gap))):

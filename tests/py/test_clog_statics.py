@@ -1,0 +1,143 @@
+"""tools/py/clog_statics.py: the least residual forces of a pile, against a frictionless incline
+(residual tan(theta) of the weight, worked by hand), against pile_statics.stands (an independent
+feasibility problem: the residual is 0 exactly where it says the pile stands), and end to end on a
+clog record staged in a narrow hopper: a disk wedged in the aperture, a disk rolling off it, and
+the moving disks left out."""
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools",
+                                "py"))
+import clogsim_data  # noqa: E402
+
+clogsim_data.ensure_scientific_python(__file__)
+import numpy as np  # noqa: E402
+
+import clog_statics as cst  # noqa: E402
+import pile_statics as ps  # noqa: E402
+
+UP = np.array([0.0, 1.0])
+R = 0.065
+
+
+def incline(theta):
+    d = np.array([math.cos(theta), math.sin(theta)])
+    return [(-2.0 * d, 2.0 * d)]
+
+
+class ResidualTest(unittest.TestCase):
+    def residual(self, pos, walls, gap, mu, rho):
+        pos = np.array(pos, float)
+        rad = np.full(len(pos), R)
+        cs = ps.contacts(pos, rad, walls, gap)
+        return cs, cst.residuals(cs, rad ** 2, UP, mu, rho)
+
+    def test_a_frictionless_incline_leaves_tan_theta_of_the_weight(self):
+        # N n + r = w up with n = (-sin, cos): |r_x| + |r_y| = N sin + |w - N cos|, least at
+        # N = w / cos (below 45 degrees): w tan(theta).
+        for theta in (0.0, 0.1, 0.3, 0.6):
+            n = np.array([-math.sin(theta), math.cos(theta)])
+            _, r = self.residual([R * n], incline(theta), 1e-6, 0.0, 0.0)
+            self.assertAlmostEqual(r[0], math.tan(theta), delta=1e-7)
+
+    def test_a_rough_incline_without_rolling_resistance_leaves_sin_theta(self):
+        # Friction (mu = 2) holds the force (N = w cos, |T| = w sin) but the torque needs T = 0:
+        # the torque excess w sin is cheaper than the frictionless residual w tan. Both slopes,
+        # so that both torque rows are used.
+        for theta in (0.1, 0.3, -0.1, -0.3):
+            n = np.array([-math.sin(theta), math.cos(theta)])
+            _, r = self.residual([R * n], incline(theta), 1e-6, 2.0, 0.0)
+            self.assertAlmostEqual(r[0], abs(math.sin(theta)), delta=1e-7)
+
+    def test_the_residual_is_zero_exactly_where_the_pile_stands(self):
+        gap = 1e-8 * R
+        a = np.array([0.0, R + gap])
+        b = a + (2.0 * R + gap) * np.array([0.5, math.cos(math.pi / 6.0)])
+        x = b[0] + R + gap
+        pair_walls = incline(0.0) + [(np.array([x, 0.0]), np.array([x, 1.0]))]
+        theta = 0.05
+        n = np.array([-math.sin(theta), math.cos(theta)])
+        scenes = [
+            ([[0.0, R]], incline(0.0), 0.5, 1e-4),
+            ([R * n], incline(theta), 2.0, 0.999 * math.tan(theta)),
+            ([R * n], incline(theta), 2.0, 1.001 * math.tan(theta)),
+            ([a, b], pair_walls, 0.99, 1e-6),
+            ([a, b], pair_walls, 1.01, 1e-6),
+            ([a, b], pair_walls, 0.5, 0.0358),
+            ([a, b], pair_walls, 0.5, 0.0366),
+        ]
+        answers = []
+        for pos, walls, mu, rho in scenes:
+            cs, r = self.residual(pos, walls, 1e-6, mu, rho)
+            stands = ps.stands(cs, np.full(len(pos), R ** 2), UP, mu, rho)
+            self.assertEqual(bool(r.max() <= cst.UNBALANCED), stands, (pos, mu, rho, r))
+            answers.append(stands)
+        self.assertEqual(answers, [True, False, True, False, True, False, True])
+
+
+class ClogRecordTest(unittest.TestCase):
+    """A hopper whose aperture (half width 0.05 m) is narrower than a disk: disk 0 is wedged
+    between the two hopper walls, disk 1 rests on it 10 degrees off its top (it rolls off), disk
+    2 hangs in the air, far from everything."""
+
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="clogsim-clog-statics-")
+        with open(os.path.join(self.dir, "config.ini"), "w") as f:
+            f.write("[silo]\naperture_half_width = 0.05\n[material]\nfriction = 0.5\n")
+        w = np.array([0.45, 1.36]) / math.hypot(0.45, 1.36)  # the right hopper wall's direction
+        inward = np.array([-w[1], w[0]])
+        y0 = (R - (0.0 - 0.05) * inward[0]) / inward[1]  # wedged: R from both walls
+        tilt = math.radians(10.0)
+        self.positions = [(0.0, y0), (2.0 * R * math.sin(tilt), y0 + 2.0 * R * math.cos(tilt)),
+                          (0.0, 3.0)]
+
+    def tearDown(self):
+        shutil.rmtree(self.dir)
+
+    def rows(self, arch, moving=()):
+        disks = [{"id": k, "radius": R, "species": "original", "x": x, "y": y,
+                  "vx": 1e-3 if k in moving else 0.0, "vy": 0.0, "omega": 0.0}
+                 for k, (x, y) in enumerate(self.positions)]
+        rec = {"index": 0, "time": 7.5, "found": True, "disks": [disks[k] for k in arch],
+               "all": disks}
+        with open(os.path.join(self.dir, "arches.jsonl"), "w") as f:
+            f.write(json.dumps(rec) + "\n")
+        return cst.clog_rows(self.dir, 1e-6, 1e-4)
+
+    def test_the_wedged_disk_stands_and_the_one_on_it_does_not(self):
+        [r] = self.rows(arch=[0])
+        self.assertEqual((r["moving"], r["in_contact"], r["free"]), (0, 2, 1))
+        self.assertEqual(r["unbalanced"], 1)  # disk 1
+        self.assertEqual((r["arch_moving"], r["arch_unbalanced"]), (0, 0))
+        self.assertAlmostEqual(r["nearest_unbalanced_R"], 2.0, delta=1e-9)
+        [r] = self.rows(arch=[0, 1])
+        self.assertEqual(r["arch_unbalanced"], 1)
+        self.assertAlmostEqual(r["nearest_unbalanced_R"], 0.0, delta=1e-12)
+
+    def test_moving_disks_are_left_out_with_the_support_they_give(self):
+        [r] = self.rows(arch=[0], moving=[1])
+        self.assertEqual((r["moving"], r["unbalanced"], r["arch_unbalanced"]), (1, 0, 0))
+        [r] = self.rows(arch=[0, 1], moving=[0])  # disk 1 now rests on nothing at rest
+        self.assertEqual((r["moving"], r["in_contact"], r["free"]), (1, 0, 2))
+        self.assertEqual((r["arch_moving"], r["arch_unbalanced"]), (1, 0))
+
+    def test_a_record_without_velocities_takes_every_disk_at_rest(self):
+        self.rows(arch=[0])
+        path = os.path.join(self.dir, "arches.jsonl")
+        with open(path) as f:
+            rec = json.load(f)
+        for d in rec["all"]:
+            del d["vx"], d["vy"], d["omega"]
+        with open(path, "w") as f:
+            f.write(json.dumps(rec) + "\n")
+        [r] = cst.clog_rows(self.dir, 1e-6, 1e-4)
+        self.assertEqual((r["moving"], r["unbalanced"]), (0, 1))
+
+
+if __name__ == "__main__":
+    unittest.main()
