@@ -158,11 +158,15 @@ def main():
                          "tan(edmd.support_angle))")
     ap.add_argument("--csv", help="also write every row to this CSV file")
     a = ap.parse_args()
-    rows = []
+    rows, read = [], 0
     for run in a.runs:
         if not os.path.isfile(os.path.join(run, "arches.jsonl")):
-            sys.exit(f"clog_statics: {run} has no arches.jsonl")
+            print(f"clog_statics: {run} has no arches.jsonl: left out", file=sys.stderr)
+            continue
         rows += clog_rows(run, a.gap, a.rho)
+        read += 1
+    if read == 0:
+        sys.exit("clog_statics: none of the runs has an arches.jsonl")
     print(f"gap {a.gap:g} of the smaller radius, rolling resistance {a.rho:g}; 'unbalanced': "
           f"disks in contact needing a residual above {UNBALANCED:g} of their weight")
     print("run | clog | t [s] | moving | at rest: in contact / free | unbalanced | "
