@@ -337,7 +337,7 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
   }
   std::string csv =
       "engine,r,chi,realization,seed,Q,Q_tilde,exits_original,exits_added,arches_removed,"
-      "added_per_arch,events,escapes,max_overlap,wall_seconds\n";
+      "added_per_arch,events,escapes,max_overlap,max_outside,arches_not_found,wall_seconds\n";
   std::vector<std::string> missing;
   for (const auto& item : plan.items()) {
     std::string why;
@@ -353,12 +353,19 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
     const long long n_events = event_count(s);
     const std::string events = n_events < 0 ? "" : std::to_string(n_events);
     // Integrity (empty for summaries written before it was recorded): disks that left through a
-    // wall, and the deepest overlap relative to the smaller radius.
-    std::string escapes, overlap;
+    // wall, the deepest overlap relative to the smaller radius, and the most disks found outside
+    // the silo at once; and the clogs at which the arch finder found no arch (the clock restarted,
+    // nothing removed). Each empty where the summary does not hold it.
+    std::string escapes, overlap, outside, not_found;
     if (s.contains("integrity")) {
-      escapes = std::to_string(s["integrity"]["escapes"].get<long>());
-      overlap = shortest(s["integrity"]["max_overlap"].get<double>());
+      const auto& integrity = s["integrity"];
+      escapes = std::to_string(integrity["escapes"].get<long>());
+      overlap = shortest(integrity["max_overlap"].get<double>());
+      if (integrity.contains("max_outside"))
+        outside = std::to_string(integrity["max_outside"].get<long>());
     }
+    if (s.contains("arches_not_found"))
+      not_found = std::to_string(s["arches_not_found"].get<long>());
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.2f", s["wall_seconds"].get<double>());
     csv += item.engine + "," + shortest(item.r) + "," + shortest(item.chi) + "," +
@@ -368,7 +375,8 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
            std::to_string(s["exits_added"].get<long>()) + "," +
            std::to_string(s["arches_removed"].get<long>()) + "," +
            (s["added_per_arch"].is_number() ? shortest(s["added_per_arch"].get<double>()) : "") +
-           "," + events + "," + escapes + "," + overlap + "," + wall + "\n";
+           "," + events + "," + escapes + "," + overlap + "," + outside + "," + not_found + "," +
+           wall + "\n";
   }
   replace_file(dir / "results.csv", csv);
   return missing;

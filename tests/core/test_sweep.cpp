@@ -280,18 +280,23 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
   std::getline(rows, header);
   EXPECT_EQ(header,
             "engine,r,chi,realization,seed,Q,Q_tilde,exits_original,exits_added,arches_removed,"
-            "added_per_arch,events,escapes,max_overlap,wall_seconds");
+            "added_per_arch,events,escapes,max_overlap,max_outside,arches_not_found,wall_seconds");
   std::map<std::string, std::string> seed;  // "engine,realization" -> seed
   while (std::getline(rows, row)) {
     std::vector<std::string> cells;
     std::istringstream cs(row);
     for (std::string cell; std::getline(cs, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 15u) << row;
+    ASSERT_EQ(cells.size(), 17u) << row;
     seed[cells[0] + "," + cells[3]] = cells[4];
     EXPECT_EQ(cells[12], "0") << row;
     if (cells[0] == "edmd") {
       EXPECT_LT(std::stod(cells[13]), 1e-9) << row;
     }
+    // max_outside and arches_not_found, as the realization's summary.json has them
+    const auto summary = nlohmann::json::parse(
+        slurp(dir / "out" / "runs" / (cells[0] + "_r0.4_chi0_" + cells[3]) / "summary.json"));
+    EXPECT_EQ(cells[14], std::to_string(summary["integrity"]["max_outside"].get<long>())) << row;
+    EXPECT_EQ(cells[15], std::to_string(summary["arches_not_found"].get<long>())) << row;
   }
   ASSERT_EQ(seed.size(), 4u);
   for (const char* i : {"0", "1"}) {
@@ -300,6 +305,23 @@ TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
   }
   const std::string summary = slurp(dir / "out" / "runs" / "edmd_r0.4_chi0_0" / "summary.json");
   EXPECT_NE(summary.find("\"engine\": \"edmd\""), std::string::npos) << summary;
+  // Both new columns come from their own fields: distinct values put in a summary by hand
+  // reach their own cells through --merge.
+  const fs::path one = dir / "out" / "runs" / "edmd_r0.4_chi0_1" / "summary.json";
+  auto edited = nlohmann::json::parse(slurp(one));
+  edited["integrity"]["max_outside"] = 3;
+  edited["arches_not_found"] = 2;
+  std::ofstream(one) << edited.dump(2);
+  ASSERT_EQ(run({"sweep", "--merge", dir / "out"}, log), 0) << slurp(log);
+  const std::string table = slurp(dir / "out" / "results.csv");
+  const auto at = table.find("\nedmd,0.4,0,1,");
+  ASSERT_NE(at, std::string::npos) << table;
+  std::vector<std::string> cells;
+  std::istringstream line(table.substr(at + 1, table.find('\n', at + 1) - at - 1));
+  for (std::string cell; std::getline(line, cell, ',');) cells.push_back(cell);
+  ASSERT_EQ(cells.size(), 17u);
+  EXPECT_EQ(cells[14], "3");
+  EXPECT_EQ(cells[15], "2");
   fs::remove_all(dir);
 }
 

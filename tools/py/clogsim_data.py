@@ -3,7 +3,9 @@
 A sweep folder DIR (written by `clogsim sweep`) holds
 
     DIR/results.csv   one row per run: engine,r,chi,realization,seed,Q,Q_tilde,exits_original,
-                      exits_added,arches_removed,added_per_arch,wall_seconds,events
+                      exits_added,arches_removed,added_per_arch,events,escapes,max_overlap,
+                      max_outside,arches_not_found,wall_seconds (read by name: older tables
+                      with fewer columns are read as well)
     DIR/runs/<engine>_r<r>_chi<chi>_<i>/   the run folders (config.ini, egress.csv,
                       arches.jsonl, summary.json)
 
