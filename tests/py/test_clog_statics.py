@@ -1,8 +1,11 @@
-"""tools/py/clog_statics.py: the least residual forces of a pile, against a frictionless incline
-(residual tan(theta) of the weight, worked by hand), against pile_statics.stands (an independent
-feasibility problem: the residual is 0 exactly where it says the pile stands), and end to end on a
-clog record staged in a narrow hopper: a disk wedged in the aperture, a disk rolling off it, and
-the moving disks left out."""
+"""tools/py/clog_statics.py: the least residual forces of a pile, worked by hand on inclines
+(tan(theta) of the weight without friction, sin(theta) with friction but no rolling resistance,
+for a disk of either size), on a stack whose residual can sit on either disk (the arch's least
+share), and against pile_statics.stands (zero residual exactly where it says the pile stands; the
+same rows without slack, so a check of the slack's bookkeeping rather than an independent
+solver); then end to end on a clog record staged in a narrow hopper: a disk wedged in the
+aperture, a disk rolling off it, moving and spinning disks left out, Box2D's wall skin, and
+records cut short or written without velocities."""
 import json
 import math
 import os
@@ -54,6 +57,48 @@ class ResidualTest(unittest.TestCase):
             _, r = self.residual([R * n], incline(theta), 1e-6, 2.0, 0.0)
             self.assertAlmostEqual(r[0], abs(math.sin(theta)), delta=1e-7)
 
+    def test_each_residual_is_over_the_disk_s_own_weight(self):
+        # a disk of half the radius (a quarter of the weight) on the same frictionless incline
+        theta = 0.2
+        n = np.array([-math.sin(theta), math.cos(theta)])
+        d = np.array([math.cos(theta), math.sin(theta)])
+        pos = np.array([R * n, 0.5 * R * n + 0.5 * d])
+        rad = np.array([R, 0.5 * R])
+        r = cst.residuals(ps.contacts(pos, rad, incline(theta), 1e-6), rad ** 2, UP, 0.0, 0.0)
+        self.assertAlmostEqual(r[0], math.tan(theta), delta=1e-7)
+        self.assertAlmostEqual(r[1], math.tan(theta), delta=1e-7)
+
+    def test_the_arch_carries_the_least_share_of_the_least_total(self):
+        # disk 1 on top of disk 0, nothing under disk 0: the least total is both weights, and it
+        # can sit on both disks or all on disk 0 (disk 1 resting on it). Charged to the arch
+        # first: disk 1 as the arch needs nothing; disk 0 as the arch needs both weights.
+        pos = np.array([[0.0, 0.0], [0.0, 2.0 * R]])
+        rad = np.full(2, R)
+        cs = ps.contacts(pos, rad, [], 1e-6)
+        on_1 = cst.residuals(cs, rad ** 2, UP, 0.5, 1e-4, arch=[1])
+        on_0 = cst.residuals(cs, rad ** 2, UP, 0.5, 1e-4, arch=[0])
+        self.assertLess(on_1[1], cst.UNBALANCED)
+        self.assertAlmostEqual(on_1.sum(), 2.0, delta=1e-7)
+        self.assertAlmostEqual(on_0[0], 1.0, delta=1e-7)
+        self.assertAlmostEqual(on_0.sum(), 2.0, delta=1e-7)
+
+    def test_under_some_load_from_its_neighbours_a_squeezed_disk_stands(self):
+        # disk 0 against a vertical wall, disk 1 beside it, both in the air. The least total
+        # leaves each disk its own weight (a squeeze would cost disk 1 more than it saves disk
+        # 0), so disk 0 as the arch needs its weight; with disk 1's residual free, disk 1 can
+        # press disk 0 on the wall (N >= w / (2 mu)) and friction on both sides holds it.
+        pos = np.array([[0.0, 0.0], [-2.0 * R, 0.0]])
+        rad = np.full(2, R)
+        wall = [(np.array([R, -1.0]), np.array([R, 1.0]))]
+        cs = ps.contacts(pos, rad, wall, 1e-6)
+        strict = cst.residuals(cs, rad ** 2, UP, 0.5, 1e-4, arch=[0])
+        alone = cst.residuals(cs, rad ** 2, UP, 0.5, 1e-4, arch=[0], alone=True)
+        self.assertAlmostEqual(strict[0], 1.0, delta=1e-7)
+        self.assertLess(alone[0], cst.UNBALANCED)
+        # and without friction no load holds it
+        alone = cst.residuals(cs, rad ** 2, UP, 0.0, 0.0, arch=[0], alone=True)
+        self.assertAlmostEqual(alone[0], 1.0, delta=1e-7)
+
     def test_the_residual_is_zero_exactly_where_the_pile_stands(self):
         gap = 1e-8 * R
         a = np.array([0.0, R + gap])
@@ -66,6 +111,7 @@ class ResidualTest(unittest.TestCase):
             ([[0.0, R]], incline(0.0), 0.5, 1e-4),
             ([R * n], incline(theta), 2.0, 0.999 * math.tan(theta)),
             ([R * n], incline(theta), 2.0, 1.001 * math.tan(theta)),
+            ([R * n], incline(theta), 0.0, 1.001 * math.tan(theta)),  # the tilt, at any mu
             ([a, b], pair_walls, 0.99, 1e-6),
             ([a, b], pair_walls, 1.01, 1e-6),
             ([a, b], pair_walls, 0.5, 0.0358),
@@ -77,7 +123,7 @@ class ResidualTest(unittest.TestCase):
             stands = ps.stands(cs, np.full(len(pos), R ** 2), UP, mu, rho)
             self.assertEqual(bool(r.max() <= cst.UNBALANCED), stands, (pos, mu, rho, r))
             answers.append(stands)
-        self.assertEqual(answers, [True, False, True, False, True, False, True])
+        self.assertEqual(answers, [True, False, True, True, False, True, False, True])
 
 
 class ClogRecordTest(unittest.TestCase):
@@ -99,32 +145,68 @@ class ClogRecordTest(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.dir)
 
-    def rows(self, arch, moving=()):
+    def rows(self, arch, moving=(), spinning=(), rest_speed=None):
         disks = [{"id": k, "radius": R, "species": "original", "x": x, "y": y,
-                  "vx": 1e-3 if k in moving else 0.0, "vy": 0.0, "omega": 0.0}
+                  "vx": 1e-3 if k in moving else 0.0, "vy": 0.0,
+                  "omega": 0.1 if k in spinning else 0.0}
                  for k, (x, y) in enumerate(self.positions)]
         rec = {"index": 0, "time": 7.5, "found": True, "disks": [disks[k] for k in arch],
                "all": disks}
         with open(os.path.join(self.dir, "arches.jsonl"), "w") as f:
             f.write(json.dumps(rec) + "\n")
-        return cst.clog_rows(self.dir, 1e-6, 1e-4)
+        return cst.clog_rows(self.dir, 1e-6, 1e-4, rest_speed)
 
     def test_the_wedged_disk_stands_and_the_one_on_it_does_not(self):
         [r] = self.rows(arch=[0])
         self.assertEqual((r["moving"], r["in_contact"], r["free"]), (0, 2, 1))
         self.assertEqual(r["unbalanced"], 1)  # disk 1
         self.assertEqual((r["arch_moving"], r["arch_unbalanced"]), (0, 0))
-        self.assertAlmostEqual(r["nearest_unbalanced_R"], 2.0, delta=1e-9)
         [r] = self.rows(arch=[0, 1])
         self.assertEqual(r["arch_unbalanced"], 1)
-        self.assertAlmostEqual(r["nearest_unbalanced_R"], 0.0, delta=1e-12)
+        self.assertGreater(r["arch_residual"], 0.1)
 
     def test_moving_disks_are_left_out_with_the_support_they_give(self):
         [r] = self.rows(arch=[0], moving=[1])
         self.assertEqual((r["moving"], r["unbalanced"], r["arch_unbalanced"]), (1, 0, 0))
         [r] = self.rows(arch=[0, 1], moving=[0])  # disk 1 now rests on nothing at rest
         self.assertEqual((r["moving"], r["in_contact"], r["free"]), (1, 0, 2))
-        self.assertEqual((r["arch_moving"], r["arch_unbalanced"]), (1, 0))
+        self.assertEqual((r["arch_moving"], r["arch_unbalanced"]), (1, 1))
+
+    def test_a_spin_alone_makes_a_disk_move_and_a_rest_speed_can_allow_it(self):
+        [r] = self.rows(arch=[0], spinning=[1])
+        self.assertEqual((r["moving"], r["unbalanced"]), (1, 0))
+        [r] = self.rows(arch=[0], moving=[1], rest_speed=1e-2)  # 1 mm/s is at rest here
+        self.assertEqual((r["moving"], r["unbalanced"]), (0, 1))
+
+    def test_box2d_walls_have_their_skin_and_its_disks_all_count_at_rest(self):
+        skin = 0.01
+        with open(os.path.join(self.dir, "config.ini"), "w") as f:
+            f.write("[run]\nengine = box2d\n[silo]\naperture_half_width = 0.05\n"
+                    f"[box2d]\nedge_radius = {skin}\n")
+        w = np.array([0.45, 1.36]) / math.hypot(0.45, 1.36)
+        inward = np.array([-w[1], w[0]])
+        y0 = (R + skin - (0.0 - 0.05) * inward[0]) / inward[1]  # wedged in the skin
+        self.positions = [(0.0, y0), (0.0, 3.0)]
+        [r] = self.rows(arch=[0], moving=[0, 1])  # Box2D's velocities are never 0
+        self.assertEqual((r["moving"], r["in_contact"], r["free"]), (0, 1, 1))
+        self.assertEqual((r["arch_moving"], r["arch_unbalanced"]), (0, 0))
+        with open(os.path.join(self.dir, "config.ini"), "w") as f:  # the same on edmd: no skin
+            f.write("[silo]\naperture_half_width = 0.05\n")
+        [r] = self.rows(arch=[0])
+        self.assertEqual((r["in_contact"], r["arch_unbalanced"]), (0, 1))
+
+    def test_only_a_last_line_cut_short_is_left_out(self):
+        self.rows(arch=[0])
+        path = os.path.join(self.dir, "arches.jsonl")
+        with open(path) as f:
+            line = f.read()
+        with open(path, "w") as f:
+            f.write(line + line[:40])
+        self.assertEqual(len(cst.clog_rows(self.dir, 1e-6, 1e-4)), 1)
+        with open(path, "w") as f:
+            f.write(line[:40] + "\n" + line)
+        with self.assertRaises(SystemExit):
+            cst.clog_rows(self.dir, 1e-6, 1e-4)
 
     def test_a_record_without_velocities_takes_every_disk_at_rest(self):
         self.rows(arch=[0])

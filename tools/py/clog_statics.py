@@ -1,32 +1,42 @@
 """Does a clog stand by statics? The least residual forces of each clogged state of a run.
 
 For every record of RUN/arches.jsonl (every disk when the clog rule ended the clog, 5 s after the
-last exit), the disks at rest are kept (velocity and spin exactly 0: the event-driven engine's
-sleepers; records written before the velocities were take every disk at rest), the moving ones
-left out with the support they give, and the least total residual force is found that, added to
-contact forces inside the Coulomb cones, holds every disk at rest: per disk a
-residual force (x, y) and a torque excess beyond a rolling resistance rho, their L1 total as
-small as possible (a linear problem for scipy's HiGHS; the same rows as the engine's
-pile_imbalance in events/group_statics.cpp, written again here so that each checks the other).
-Contacts are the gaps below GAP times the smaller radius (the engine's edmd.contact_gap by
-default), with the four silo walls (in a Box2D run, walls with Box2D's skin, box2d.edge_radius
-of its config.ini); weights are proportional to the disk's area.
+last exit) the disks at rest are kept and the moving ones left out, with the support they give.
+Then the least total residual force is found that, added to contact forces inside the Coulomb
+cones, holds every disk at rest. Per disk the residual is a force (x, y) and a torque excess
+beyond a rolling resistance rho, and their L1 total is made as small as possible. This is a
+linear problem for scipy's HiGHS, the rows of the engine's pile_imbalance
+(events/group_statics.cpp) written again. Contacts are the gaps below GAP times the smaller
+radius (the engine's edmd.contact_gap by default), with the four silo walls; in a Box2D run the
+walls carry Box2D's skin (box2d.edge_radius of its config.ini). Weights are proportional to the
+disk's area.
 
-A disk that needs a residual above 1e-5 of its weight cannot stand where it is. Disks without any
-contact are counted apart ("free": falling, re-injected, or rattling in a cage): they need their
-whole weight and say nothing about the pile. What matters for the clog is whether the ARCH (the
-disks the arch finder removed) and the disks near it stand.
+At rest: by default, on the event-driven engine, velocity and spin exactly 0 (its sleepers). On
+Box2D every disk counts: its kicks wake every body every 0.1 s, so none is ever exactly at rest.
+Records written before the velocities were (clogsim before baa394b) take every disk at rest on
+either engine. --rest-speed S sets the test: |v| <= S and |omega| r <= S.
 
-    python3 clog_statics.py RUN [RUN ...] [--gap 1e-6] [--rho 1e-4] [--csv OUT.csv]
+A disk that needs a residual above 1e-5 of its weight cannot stand where it is. Disks at rest
+without any contact are counted apart ("free": falling, re-injected, or rattling in a cage). They
+need their whole weight and say nothing about the pile. Where the least total residual can sit
+on several disks (the L1 optimum need not be unique), the ARCH's share is the least the arch can
+carry among all force sets of that least total (a second linear problem). "The arch stands" thus
+means: whatever the pile cannot do, the arch's disks need no residual of their own. A third
+problem leaves the other disks' residuals free: does the arch stand under SOME compressive load
+from the disks touching it (the most lenient reading). Arches with a moving disk are counted
+apart; a clog HiGHS finds no answer for is named and left out of the counts.
+
+    python3 clog_statics.py RUN [RUN ...] [--gap 1e-6] [--rho 1e-4] [--rest-speed S] [--csv OUT]
 
 One line per clog: its time, the moving disks, the disks at rest with and without contacts, how
-many need a residual (and the sum of all residuals in units of one large disk's weight), how many
-of the arch's disks move and how many need a residual, and the distance from the arch to the
-nearest disk that does, in large-disk radii.
+many need a residual (and the sum of all residuals in units of one large disk's weight), how
+many of the arch's disks move and how many need a residual, and the largest residual of an arch
+disk (over its weight) by the second and the third problem.
 """
 import argparse
 import csv
 import json
+import math
 import os
 import sys
 
@@ -37,15 +47,29 @@ if __name__ == "__main__":
     clogsim_data.ensure_scientific_python(__file__)
 import numpy as np  # noqa: E402
 from scipy.optimize import linprog  # noqa: E402
-from scipy.sparse import lil_matrix  # noqa: E402
+from scipy.sparse import lil_matrix, vstack  # noqa: E402
 
 from pile_statics import contacts  # noqa: E402
 
 UNBALANCED = 1e-5  # residual / own weight above which a disk cannot stand
+# HiGHS's feasibility tolerances (default 1e-7), in units of the largest weight: tight enough
+# that a disk of 1/400 of that weight (r = 0.05) is judged at 1e-5 of its own (4e-7). At 1e-10
+# HiGHS failed on some clogged piles; a problem it fails at 1e-9 is solved again at its defaults,
+# HiGHS's simplex and interior point are tried in turn, should one give no answer.
+SOLVERS = (("highs", {"primal_feasibility_tolerance": 1e-9, "dual_feasibility_tolerance": 1e-9}),
+           ("highs", {}), ("highs-ds", {}), ("highs-ipm", {}))
 
 
-def residuals(cs, weight, up, mu, rho):
-    """Per disk, the least L1 residual (force x, y and torque excess) over its weight."""
+class LpFailure(RuntimeError):
+    """HiGHS found no answer to a residual problem (by any of SOLVERS)."""
+
+
+def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
+    """Per disk, the least L1 residual (force x, y and torque excess) over its own weight. With
+    `arch` (indices), the residuals of the optimum that charges those disks least among all
+    optima of the least total; with `alone` too, the least those disks need whatever the other
+    disks need (their residuals free: any compressive load the disks touching them could
+    give)."""
     m, nc = len(weight), len(cs)
     cone = max(mu, rho)
     w = np.asarray(weight, float) / max(weight)
@@ -73,18 +97,66 @@ def residuals(cs, weight, up, mu, rho):
         ub[2 * d, s + 4] = -1.0
         ub[2 * d + 1, s + 4] = -1.0
     beq = np.concatenate([wk * up for wk in w])
-    cost = np.concatenate([np.zeros(2 * nc), np.ones(5 * m)])
+    total = np.concatenate([np.zeros(2 * nc), np.ones(5 * m)])
     bounds = [(0, None) if j % 2 == 0 else (None, None) for j in range(2 * nc)] + \
              [(0, None)] * (5 * m)
-    r = linprog(cost, A_ub=ub.tocsr(), b_ub=np.zeros(2 * m + 2 * nc), A_eq=eq.tocsr(), b_eq=beq,
-                bounds=bounds, method="highs")
-    if r.status != 0:
-        raise RuntimeError(f"clog_statics: the residual problem failed: {r.message}")
+    A_ub, b_ub, A_eq = ub.tocsr(), np.zeros(2 * m + 2 * nc), eq.tocsr()
+
+    def solve(cost, A, b):
+        for method, options in SOLVERS:
+            r = linprog(cost, A_ub=A, b_ub=b, A_eq=A_eq, b_eq=beq, bounds=bounds,
+                        method=method, options=options)
+            if r.status == 0:
+                return r
+        raise LpFailure(f"clog_statics: the residual problem failed: {r.message}")
+
+    r = solve(total, A_ub, b_ub)
+    if arch is not None and len(arch):
+        charged = np.zeros(ncol)
+        for d in arch:
+            charged[2 * nc + 5 * d:2 * nc + 5 * d + 5] = 1.0
+        if alone:  # the other disks' residuals free: any load they could put on the arch
+            r = solve(charged, A_ub, b_ub)
+        else:  # keep the least total (and a hair of the solver's tolerance)
+            bound = r.fun * (1.0 + 1e-9) + 1e-9
+            r = solve(charged, vstack([A_ub, lil_matrix(total)]).tocsr(), np.append(b_ub, bound))
     slack = r.x[2 * nc:].reshape(m, 5).sum(axis=1)
     return slack / w  # over each disk's own weight
 
 
-def clog_rows(run, gap, rho):
+def at_rest_test(engine, rest_speed):
+    """Whether a disk record is at rest (see the module's notes)."""
+    if rest_speed is None:
+        rest_speed = 0.0 if engine == "edmd" else math.inf
+    if rest_speed == math.inf:
+        return lambda d: True
+
+    def test(d):
+        v = math.hypot(d.get("vx", 0.0), d.get("vy", 0.0))
+        return v <= rest_speed and abs(d.get("omega", 0.0)) * d["radius"] <= rest_speed
+    return test
+
+
+def read_records(path):
+    """The records of arches.jsonl; an unfinished last line (a run killed mid-write) is dropped,
+    any other line that is not JSON is an error naming it."""
+    with open(path) as f:
+        lines = f.read().split("\n")
+    out = []
+    for n, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:
+            if n == len(lines):  # no newline after it: cut short
+                print(f"clog_statics: {path}: line {n} is cut short: left out", file=sys.stderr)
+                continue
+            raise SystemExit(f"clog_statics: {path}, line {n}: not a JSON record")
+    return out
+
+
+def clog_rows(run, gap, rho, rest_speed=None):
     from draw import Silo
     from trajectory import read_ini
     config = read_ini(os.path.join(run, "config.ini"))
@@ -93,57 +165,57 @@ def clog_rows(run, gap, rho):
     up = np.array([0.0, 1.0])
     engine = config.get("run.engine", "edmd")
     skin = float(config.get("box2d.edge_radius", 0.01)) if engine == "box2d" else 0.0
+    resting = at_rest_test(engine, rest_speed)
     rows = []
-    with open(os.path.join(run, "arches.jsonl")) as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            try:
-                rec = json.loads(line)
-            except json.JSONDecodeError:
-                continue  # a truncated last line
-            every = sorted(rec["all"], key=lambda d: d["id"])
-            # at rest: velocity and spin exactly 0 (a sleeper); records without velocities
-            # (clogsim before they were written) take every disk at rest
-            rest = [d for d in every if not (d.get("vx", 0.0) or d.get("vy", 0.0) or
-                                             d.get("omega", 0.0))]
-            index = {d["id"]: k for k, d in enumerate(rest)}
-            pos = np.array([[d["x"], d["y"]] for d in rest]).reshape(-1, 2)
-            rad = np.array([d["radius"] for d in rest])
-            cs = contacts(pos, rad, walls, gap, skin) if len(rest) else []
-            touched = np.zeros(len(rest), bool)
-            for a, b, _ in cs:
-                touched[a] = True
-                if b >= 0:
-                    touched[b] = True
-            res = residuals(cs, rad ** 2, up, mu, rho) if len(rest) else np.zeros(0)
-            bad = touched & (res > UNBALANCED)
-            arch_ids = [d["id"] for d in rec.get("disks", [])]
-            arch = [index[i] for i in arch_ids if i in index]  # the arch's disks at rest
-            big = max(d["radius"] for d in every)
-            near = None
-            if arch and bad.any():
-                dist = np.linalg.norm(pos[bad][:, None, :] - pos[arch][None, :, :], axis=2)
-                near = float(dist.min() / big)
-            rows.append({
-                "run": os.path.basename(os.path.normpath(run)),
-                "engine": engine,
-                "clog": rec.get("index"),
-                "time": rec.get("time"),
-                "found": bool(rec.get("found", bool(arch))),
-                "disks": len(every),
-                "moving": len(every) - len(rest),
-                "in_contact": int(touched.sum()),
-                "free": int((~touched).sum()),
-                "contacts": len(cs),
-                "unbalanced": int(bad.sum()),
-                "residual_weights": float((res * rad ** 2)[touched].sum() / big ** 2),
-                "arch_disks": len(arch_ids),
-                "arch_moving": len(arch_ids) - len(arch),
-                "arch_unbalanced": int(sum(bad[k] for k in arch)),
-                "nearest_unbalanced_R": near,
-            })
+    for rec in read_records(os.path.join(run, "arches.jsonl")):
+        every = sorted(rec["all"], key=lambda d: d["id"])
+        rest = [d for d in every if resting(d)]
+        index = {d["id"]: k for k, d in enumerate(rest)}
+        pos = np.array([[d["x"], d["y"]] for d in rest]).reshape(-1, 2)
+        rad = np.array([d["radius"] for d in rest])
+        cs = contacts(pos, rad, walls, gap, skin) if len(rest) else []
+        touched = np.zeros(len(rest), bool)
+        for a, b, _ in cs:
+            touched[a] = True
+            if b >= 0:
+                touched[b] = True
+        arch_ids = [d["id"] for d in rec.get("disks", [])]
+        arch = [index[i] for i in arch_ids if i in index]  # the arch's disks at rest
+        failed = False
+        try:
+            if len(rest):
+                res = residuals(cs, rad ** 2, up, mu, rho)
+                arch_res = residuals(cs, rad ** 2, up, mu, rho, arch) if arch else res
+                alone = residuals(cs, rad ** 2, up, mu, rho, arch, alone=True) if arch else res
+            else:
+                res = arch_res = alone = np.zeros(0)
+        except LpFailure as e:
+            print(f"{run}, clog {rec.get('index')}: {e}", file=sys.stderr)
+            failed = True
+            res = arch_res = alone = np.full(len(rest), math.nan)
+        bad = touched & (res > UNBALANCED)
+        big = max(d["radius"] for d in every)
+        rows.append({
+            "run": os.path.basename(os.path.normpath(run)),
+            "engine": engine,
+            "clog": rec.get("index"),
+            "time": rec.get("time"),
+            "found": bool(rec.get("found", bool(arch_ids))),
+            "disks": len(every),
+            "moving": len(every) - len(rest),
+            "in_contact": int(touched.sum()),
+            "free": int((~touched).sum()),
+            "contacts": len(cs),
+            "unbalanced": int(bad.sum()),
+            "residual_weights": float((res * rad ** 2)[touched].sum() / big ** 2),
+            "arch_disks": len(arch_ids),
+            "arch_moving": len(arch_ids) - len(arch),
+            "arch_unbalanced": int(sum(arch_res[k] > UNBALANCED for k in arch)),
+            "arch_residual": float(max((arch_res[k] for k in arch), default=0.0)),
+            "arch_unbalanced_alone": int(sum(alone[k] > UNBALANCED for k in arch)),
+            "arch_residual_alone": float(max((alone[k] for k in arch), default=0.0)),
+            "failed": failed,
+        })
     return rows
 
 
@@ -156,6 +228,9 @@ def main():
     ap.add_argument("--rho", type=float, default=1e-4,
                     help="rolling resistance allowed in each torque balance (default 1e-4, "
                          "tan(edmd.support_angle))")
+    ap.add_argument("--rest-speed", type=float,
+                    help="a disk is at rest when its speed and rim speed are at most this [m/s] "
+                         "(default: exactly 0 on edmd, every disk on box2d)")
     ap.add_argument("--csv", help="also write every row to this CSV file")
     a = ap.parse_args()
     rows, read = [], 0
@@ -163,25 +238,32 @@ def main():
         if not os.path.isfile(os.path.join(run, "arches.jsonl")):
             print(f"clog_statics: {run} has no arches.jsonl: left out", file=sys.stderr)
             continue
-        rows += clog_rows(run, a.gap, a.rho)
+        rows += clog_rows(run, a.gap, a.rho, a.rest_speed)
         read += 1
     if read == 0:
         sys.exit("clog_statics: none of the runs has an arches.jsonl")
-    print(f"gap {a.gap:g} of the smaller radius, rolling resistance {a.rho:g}; 'unbalanced': "
-          f"disks in contact needing a residual above {UNBALANCED:g} of their weight")
+    rest = "default" if a.rest_speed is None else f"{a.rest_speed:g} m/s"
+    print(f"gap {a.gap:g} of the smaller radius, rolling resistance {a.rho:g}, rest speed {rest}; "
+          f"'unbalanced': disks in contact needing a residual above {UNBALANCED:g} of their weight")
     print("run | clog | t [s] | moving | at rest: in contact / free | unbalanced | "
-          "residual [weights] | arch: moving, unbalanced | nearest unbalanced [R]")
+          "residual [weights] | arch: moving, unbalanced of disks | largest residual of an arch "
+          "disk | the same under any load")
     for r in rows:
-        near = "-" if r["nearest_unbalanced_R"] is None else f"{r['nearest_unbalanced_R']:.2f}"
         print(f"{r['run']} | {r['clog']} | {r['time']:.2f} | {r['moving']} | {r['in_contact']} / "
               f"{r['free']} | {r['unbalanced']} | {r['residual_weights']:.3g} | "
-              f"{r['arch_moving']}, {r['arch_unbalanced']} of {r['arch_disks']} | {near}")
-    found = [r for r in rows if r["found"]]
-    held = sum(1 for r in found if r["arch_unbalanced"] == 0)
+              f"{r['arch_moving']}, {r['arch_unbalanced']} of {r['arch_disks']} | "
+              f"{r['arch_residual']:.2g} | {r['arch_residual_alone']:.2g}"
+              + (" | (no answer from HiGHS)" if r["failed"] else ""))
+    found = [r for r in rows if r["found"] and not r["failed"]]
+    failed = sum(1 for r in rows if r["failed"])
+    still = [r for r in found if r["arch_moving"] == 0]
+    held = sum(1 for r in still if r["arch_unbalanced"] == 0)
+    alone = sum(1 for r in still if r["arch_unbalanced_alone"] == 0)
     whole = sum(1 for r in found if r["unbalanced"] == 0)
-    moving = sum(1 for r in found if r["arch_moving"] > 0)
-    print(f"{len(found)} clogs with an arch: the arch's disks at rest stand in {held}, every disk "
-          f"at rest in {whole}; an arch disk moves in {moving}")
+    print(f"{len(found)} clogs with an arch ({failed} more without an answer): "
+          f"{len(found) - len(still)} with an arch disk moving; of the other {len(still)}, the arch "
+          f"stands in {held} (in {alone} under some load from the disks touching it); every disk "
+          f"at rest stands in {whole} of {len(found)}")
     if a.csv:
         with open(a.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["run"])
