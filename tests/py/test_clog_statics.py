@@ -24,13 +24,8 @@ import numpy as np  # noqa: E402
 import clog_statics as cst  # noqa: E402
 import pile_statics as ps  # noqa: E402
 
-UP = np.array([0.0, 1.0])
-R = 0.065
-
-
-def incline(theta):
-    d = np.array([math.cos(theta), math.sin(theta)])
-    return [(-2.0 * d, 2.0 * d)]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_pile_statics import R, UP, floor as incline  # noqa: E402  (a floor tilted by theta)
 
 
 class ResidualTest(unittest.TestCase):

@@ -6,7 +6,7 @@ Then the least total residual force is found that, added to contact forces insid
 cones, holds every disk at rest. Per disk the residual is a force (x, y) and a torque excess
 beyond a rolling resistance rho, and their L1 total is made as small as possible. This is a
 linear problem for scipy's HiGHS, the rows of the engine's pile_imbalance
-(events/group_statics.cpp) written again. Contacts are the gaps below GAP times the smaller
+(events/group_statics.cpp) written again (pile_statics.balance_rows, shared with pile_statics). Contacts are the gaps below GAP times the smaller
 radius (the engine's edmd.contact_gap by default), with the four silo walls; in a Box2D run the
 walls carry Box2D's skin (box2d.edge_radius of its config.ini). Weights are proportional to the
 disk's area.
@@ -49,7 +49,7 @@ import numpy as np  # noqa: E402
 from scipy.optimize import linprog  # noqa: E402
 from scipy.sparse import lil_matrix, vstack  # noqa: E402
 
-from pile_statics import contacts  # noqa: E402
+from pile_statics import balance_rows, contacts  # noqa: E402
 
 UNBALANCED = 1e-5  # residual / own weight above which a disk cannot stand
 # HiGHS's feasibility tolerances (default 1e-7), in units of the largest weight: tight enough
@@ -71,36 +71,9 @@ def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
     disks need (their residuals free: any compressive load the disks touching them could
     give)."""
     m, nc = len(weight), len(cs)
-    cone = max(mu, rho)
-    w = np.asarray(weight, float) / max(weight)
-    ncol = 2 * nc + 5 * m  # N_c, T_c per contact; sx+, sx-, sy+, sy-, u per disk
-    eq = lil_matrix((2 * m, ncol))
-    ub = lil_matrix((2 * m + 2 * nc, ncol))
-    for c, (a, b, n) in enumerate(cs):
-        t = np.array([-n[1], n[0]])
-        for sign, d in ((1.0, a), (-1.0, b)):
-            if d < 0:
-                continue
-            for k in range(2):
-                eq[2 * d + k, 2 * c] += sign * n[k]
-                eq[2 * d + k, 2 * c + 1] += sign * t[k]
-            ub[2 * d, 2 * c + 1] += 1.0  # sum T - rho sum N - u <= 0
-            ub[2 * d, 2 * c] -= rho
-            ub[2 * d + 1, 2 * c + 1] -= 1.0  # -sum T - rho sum N - u <= 0
-            ub[2 * d + 1, 2 * c] -= rho
-        ub[2 * m + 2 * c, 2 * c], ub[2 * m + 2 * c, 2 * c + 1] = -cone, 1.0
-        ub[2 * m + 2 * c + 1, 2 * c], ub[2 * m + 2 * c + 1, 2 * c + 1] = -cone, -1.0
-    for d in range(m):
-        s = 2 * nc + 5 * d
-        eq[2 * d, s], eq[2 * d, s + 1] = 1.0, -1.0
-        eq[2 * d + 1, s + 2], eq[2 * d + 1, s + 3] = 1.0, -1.0
-        ub[2 * d, s + 4] = -1.0
-        ub[2 * d + 1, s + 4] = -1.0
-    beq = np.concatenate([wk * up for wk in w])
+    A_eq, beq, A_ub, b_ub, bounds, w = balance_rows(cs, weight, up, mu, rho, slack=True)
+    ncol = A_eq.shape[1]  # N_c, T_c per contact; sx+, sx-, sy+, sy-, u per disk
     total = np.concatenate([np.zeros(2 * nc), np.ones(5 * m)])
-    bounds = [(0, None) if j % 2 == 0 else (None, None) for j in range(2 * nc)] + \
-             [(0, None)] * (5 * m)
-    A_ub, b_ub, A_eq = ub.tocsr(), np.zeros(2 * m + 2 * nc), eq.tocsr()
 
     def solve(cost, A, b):
         for method, options in SOLVERS:

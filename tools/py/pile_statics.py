@@ -66,13 +66,18 @@ def contacts(pos, rad, walls, gap, skin=0.0):
     return out
 
 
-def stands(cs, weight, up, mu, rho):
+def balance_rows(cs, weight, up, mu, rho, slack=False):
+    """The linear rows of the joint equilibrium (as events/group_statics.cpp builds them): unknowns
+    N_c >= 0 and T_c per contact; per disk the force balance (equalities, weights in units of the
+    largest) and the relaxed torque balance |sum T| <= rho sum N; per contact the cone
+    |T| <= max(mu, rho) N. With `slack`, five more unknowns per disk after the contacts' (force
+    residuals s_x+, s_x-, s_y+, s_y- and a torque excess u, all >= 0). Returns (A_eq, b_eq, A_ub,
+    b_ub, bounds, w) for scipy's linprog, w the weights as scaled."""
     m, nc = len(weight), len(cs)
-    if nc == 0:
-        return m == 0
     cone = max(mu, rho)
-    eq = lil_matrix((2 * m, 2 * nc))
-    ub = lil_matrix((2 * m + 2 * nc, 2 * nc))
+    ncol = 2 * nc + (5 * m if slack else 0)
+    eq = lil_matrix((2 * m, ncol))
+    ub = lil_matrix((2 * m + 2 * nc, ncol))
     for c, (a, b, n) in enumerate(cs):
         t = np.array([-n[1], n[0]])
         for sign, d in ((1.0, a), (-1.0, b)):
@@ -81,17 +86,32 @@ def stands(cs, weight, up, mu, rho):
             for k in range(2):
                 eq[2 * d + k, 2 * c] += sign * n[k]
                 eq[2 * d + k, 2 * c + 1] += sign * t[k]
-            ub[2 * d, 2 * c + 1] += 1.0  # sum T - rho sum N <= 0
+            ub[2 * d, 2 * c + 1] += 1.0  # sum T - rho sum N (- u) <= 0
             ub[2 * d, 2 * c] -= rho
-            ub[2 * d + 1, 2 * c + 1] -= 1.0  # -sum T - rho sum N <= 0
+            ub[2 * d + 1, 2 * c + 1] -= 1.0  # -sum T - rho sum N (- u) <= 0
             ub[2 * d + 1, 2 * c] -= rho
         ub[2 * m + 2 * c, 2 * c], ub[2 * m + 2 * c, 2 * c + 1] = -cone, 1.0
         ub[2 * m + 2 * c + 1, 2 * c], ub[2 * m + 2 * c + 1, 2 * c + 1] = -cone, -1.0
-    w = np.asarray(weight) / max(weight)
+    if slack:
+        for d in range(m):
+            s = 2 * nc + 5 * d
+            eq[2 * d, s], eq[2 * d, s + 1] = 1.0, -1.0
+            eq[2 * d + 1, s + 2], eq[2 * d + 1, s + 3] = 1.0, -1.0
+            ub[2 * d, s + 4] = -1.0
+            ub[2 * d + 1, s + 4] = -1.0
+    w = np.asarray(weight, float) / max(weight)
     beq = np.concatenate([wk * up for wk in w])
-    bounds = [(0, None) if j % 2 == 0 else (None, None) for j in range(2 * nc)]
-    r = linprog(np.zeros(2 * nc), A_ub=ub.tocsr(), b_ub=np.zeros(2 * m + 2 * nc),
-                A_eq=eq.tocsr(), b_eq=beq, bounds=bounds, method="highs")
+    bounds = [(0, None) if j % 2 == 0 else (None, None) for j in range(2 * nc)] + \
+             ([(0, None)] * (5 * m) if slack else [])
+    return eq.tocsr(), beq, ub.tocsr(), np.zeros(2 * m + 2 * nc), bounds, w
+
+
+def stands(cs, weight, up, mu, rho):
+    if len(cs) == 0:
+        return len(weight) == 0
+    A_eq, b_eq, A_ub, b_ub, bounds, _ = balance_rows(cs, weight, up, mu, rho)
+    r = linprog(np.zeros(A_eq.shape[1]), A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq,
+                bounds=bounds, method="highs")
     return r.status == 0
 
 
