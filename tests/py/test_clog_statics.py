@@ -6,6 +6,8 @@ same rows without slack, so a check of the slack's bookkeeping rather than an in
 solver); then end to end on a clog record staged in a narrow hopper: a disk wedged in the
 aperture, a disk rolling off it, moving and spinning disks left out, Box2D's wall skin, and
 records cut short or written without velocities."""
+import contextlib
+import io
 import json
 import math
 import os
@@ -88,7 +90,7 @@ class ResidualTest(unittest.TestCase):
         cs = ps.contacts(pos, rad, wall, 1e-6)
         strict = cst.residuals(cs, rad ** 2, UP, 0.5, 1e-4, arch=[0])
         alone = cst.residuals(cs, rad ** 2, UP, 0.5, 1e-4, arch=[0], alone=True)
-        self.assertAlmostEqual(strict[0], 1.0, delta=1e-7)
+        self.assertAlmostEqual(strict[0], 1.0, delta=1e-6)  # up to the margin of the least total
         self.assertLess(alone[0], cst.UNBALANCED)
         # and without friction no load holds it
         alone = cst.residuals(cs, rad ** 2, UP, 0.0, 0.0, arch=[0], alone=True)
@@ -172,6 +174,51 @@ class ClogRecordTest(unittest.TestCase):
         self.assertEqual((r["moving"], r["unbalanced"]), (1, 0))
         [r] = self.rows(arch=[0], moving=[1], rest_speed=1e-2)  # 1 mm/s is at rest here
         self.assertEqual((r["moving"], r["unbalanced"]), (0, 1))
+        # the rim speed counts, not the spin: 0.1 rad/s on R = 0.065 m is 6.5 mm/s
+        [r] = self.rows(arch=[0], spinning=[1], rest_speed=1e-2)
+        self.assertEqual(r["moving"], 0)
+        [r] = self.rows(arch=[0], spinning=[1], rest_speed=5e-3)
+        self.assertEqual(r["moving"], 1)
+
+    def squeeze(self):
+        """Disk 0 moves, far off; disk 1 (the arch) hangs against the right silo wall, disk 2
+        beside it: strict, the arch needs its weight; lenient, disk 2 can press it on the wall."""
+        self.positions = [(0.0, 2.0), (0.5 - R, 3.0), (0.5 - 3.0 * R, 3.0)]
+        return self.rows(arch=[1], moving=[0])
+
+    def test_strict_and_lenient_differ_on_a_record_with_a_mover_ahead_of_the_arch(self):
+        [r] = self.squeeze()
+        self.assertEqual((r["moving"], r["arch_moving"], r["in_contact"]), (1, 0, 2))
+        self.assertEqual((r["arch_unbalanced"], r["arch_unbalanced_alone"]), (1, 0))
+        self.assertGreater(r["arch_residual"], 0.99)
+        self.assertLess(r["arch_residual_alone"], cst.UNBALANCED)
+        self.assertTrue(r["velocities"])
+
+    def test_a_problem_without_an_answer_is_named_and_left_out(self):
+        saved = cst.SOLVERS
+        cst.SOLVERS = (("highs", {"time_limit": 0.0}),)  # no solver gets to answer
+        try:
+            [r] = self.squeeze()
+        finally:
+            cst.SOLVERS = saved
+        self.assertTrue(r["failed"])
+        self.assertIsNone(r["unbalanced"])
+        self.assertIsNone(r["arch_unbalanced"])
+
+    def test_main_counts_the_arches_that_stand_either_way(self):
+        self.squeeze()
+        out = io.StringIO()
+        argv = sys.argv
+        sys.argv = ["clog_statics.py", self.dir]
+        try:
+            with contextlib.redirect_stdout(out):
+                cst.main()
+        finally:
+            sys.argv = argv
+        self.assertIn("1 clogs with an arch (0 more without an answer): 0 with an arch disk "
+                      "moving; of the other 1, the arch stands in 0 (in 1 under some load",
+                      out.getvalue())
+        self.assertIn("1 of them with velocities", out.getvalue())
 
     def test_box2d_walls_have_their_skin_and_its_disks_all_count_at_rest(self):
         skin = 0.01

@@ -20,7 +20,10 @@ A disk that needs a residual above 1e-5 of its weight cannot stand where it is. 
 without any contact are counted apart ("free": falling, re-injected, or rattling in a cage). They
 need their whole weight and say nothing about the pile. Where the least total residual can sit
 on several disks (the L1 optimum need not be unique), the ARCH's share is the least the arch can
-carry among all force sets of that least total (a second linear problem). "The arch stands" thus
+carry among all force sets of that least total (a second linear problem; it minimises the arch's
+total in units of the largest weight, while each disk is judged against its own, so with disks of
+two sizes a share just above a small disk's threshold may still depend on the optimum found).
+"The arch stands" thus
 means: whatever the pile cannot do, the arch's disks need no residual of their own. A third
 problem leaves the other disks' residuals free: does the arch stand under SOME compressive load
 from the disks touching it (the most lenient reading). Arches with a moving disk are counted
@@ -53,11 +56,15 @@ from pile_statics import balance_rows, contacts  # noqa: E402
 
 UNBALANCED = 1e-5  # residual / own weight above which a disk cannot stand
 # HiGHS's feasibility tolerances (default 1e-7), in units of the largest weight: tight enough
-# that a disk of 1/400 of that weight (r = 0.05) is judged at 1e-5 of its own (4e-7). At 1e-10
+# that a disk of 1/400 of that weight (r = 0.05) is judged at 1e-5 of its own (the tolerance is
+# then 4e-7 of its weight). At 1e-10
 # HiGHS failed on some clogged piles; a problem it fails at 1e-9 is solved again at its defaults,
 # HiGHS's simplex and interior point are tried in turn, should one give no answer.
 SOLVERS = (("highs", {"primal_feasibility_tolerance": 1e-9, "dual_feasibility_tolerance": 1e-9}),
            ("highs", {}), ("highs-ds", {}), ("highs-ipm", {}))
+
+
+FALLBACKS = [0]  # problems that only a later entry of SOLVERS solved (reported by main)
 
 
 class LpFailure(RuntimeError):
@@ -76,10 +83,11 @@ def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
     total = np.concatenate([np.zeros(2 * nc), np.ones(5 * m)])
 
     def solve(cost, A, b):
-        for method, options in SOLVERS:
+        for k, (method, options) in enumerate(SOLVERS):
             r = linprog(cost, A_ub=A, b_ub=b, A_eq=A_eq, b_eq=beq, bounds=bounds,
                         method=method, options=options)
             if r.status == 0:
+                FALLBACKS[0] += k > 0
                 return r
         raise LpFailure(f"clog_statics: the residual problem failed: {r.message}")
 
@@ -90,9 +98,10 @@ def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
             charged[2 * nc + 5 * d:2 * nc + 5 * d + 5] = 1.0
         if alone:  # the other disks' residuals free: any load they could put on the arch
             r = solve(charged, A_ub, b_ub)
-        else:  # keep the least total (and a hair of the solver's tolerance)
-            bound = r.fun * (1.0 + 1e-9) + 1e-9
-            r = solve(charged, vstack([A_ub, lil_matrix(total)]).tocsr(), np.append(b_ub, bound))
+        else:  # keep the least total, up to a margin far below the arch disks' threshold
+            margin = max(1e-7 * min(w[d] for d in arch), 1e-9)
+            r = solve(charged, vstack([A_ub, lil_matrix(total)]).tocsr(),
+                      np.append(b_ub, r.fun + margin))
     slack = r.x[2 * nc:].reshape(m, 5).sum(axis=1)
     return slack / w  # over each disk's own weight
 
@@ -168,24 +177,28 @@ def clog_rows(run, gap, rho, rest_speed=None):
             res = arch_res = alone = np.full(len(rest), math.nan)
         bad = touched & (res > UNBALANCED)
         big = max(d["radius"] for d in every)
+        unknown = None if failed else 0  # the counts of a problem without an answer
         rows.append({
             "run": os.path.basename(os.path.normpath(run)),
             "engine": engine,
             "clog": rec.get("index"),
             "time": rec.get("time"),
             "found": bool(rec.get("found", bool(arch_ids))),
+            "velocities": all("vx" in d for d in every),
             "disks": len(every),
             "moving": len(every) - len(rest),
             "in_contact": int(touched.sum()),
             "free": int((~touched).sum()),
             "contacts": len(cs),
-            "unbalanced": int(bad.sum()),
+            "unbalanced": unknown if failed else int(bad.sum()),
             "residual_weights": float((res * rad ** 2)[touched].sum() / big ** 2),
             "arch_disks": len(arch_ids),
             "arch_moving": len(arch_ids) - len(arch),
-            "arch_unbalanced": int(sum(arch_res[k] > UNBALANCED for k in arch)),
+            "arch_unbalanced": unknown if failed else int(sum(arch_res[k] > UNBALANCED
+                                                              for k in arch)),
             "arch_residual": float(max((arch_res[k] for k in arch), default=0.0)),
-            "arch_unbalanced_alone": int(sum(alone[k] > UNBALANCED for k in arch)),
+            "arch_unbalanced_alone": unknown if failed else int(sum(alone[k] > UNBALANCED
+                                                                    for k in arch)),
             "arch_residual_alone": float(max((alone[k] for k in arch), default=0.0)),
             "failed": failed,
         })
@@ -218,11 +231,12 @@ def main():
     rest = "default" if a.rest_speed is None else f"{a.rest_speed:g} m/s"
     print(f"gap {a.gap:g} of the smaller radius, rolling resistance {a.rho:g}, rest speed {rest}; "
           f"'unbalanced': disks in contact needing a residual above {UNBALANCED:g} of their weight")
-    print("run | clog | t [s] | moving | at rest: in contact / free | unbalanced | "
+    print("run | clog | t [s] | velocities | moving | at rest: in contact / free | unbalanced | "
           "residual [weights] | arch: moving, unbalanced of disks | largest residual of an arch "
           "disk | the same under any load")
     for r in rows:
-        print(f"{r['run']} | {r['clog']} | {r['time']:.2f} | {r['moving']} | {r['in_contact']} / "
+        print(f"{r['run']} | {r['clog']} | {r['time']:.2f} | {'yes' if r['velocities'] else 'no'} | "
+              f"{r['moving']} | {r['in_contact']} / "
               f"{r['free']} | {r['unbalanced']} | {r['residual_weights']:.3g} | "
               f"{r['arch_moving']}, {r['arch_unbalanced']} of {r['arch_disks']} | "
               f"{r['arch_residual']:.2g} | {r['arch_residual_alone']:.2g}"
@@ -236,7 +250,9 @@ def main():
     print(f"{len(found)} clogs with an arch ({failed} more without an answer): "
           f"{len(found) - len(still)} with an arch disk moving; of the other {len(still)}, the arch "
           f"stands in {held} (in {alone} under some load from the disks touching it); every disk "
-          f"at rest stands in {whole} of {len(found)}")
+          f"at rest stands in {whole} of {len(found)}; "
+          f"{sum(1 for r in found if r['velocities'])} of them with velocities"
+          + (f"; {FALLBACKS[0]} problems solved only by a fallback solver" if FALLBACKS[0] else ""))
     if a.csv:
         with open(a.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["run"])
