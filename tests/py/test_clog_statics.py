@@ -180,6 +180,23 @@ class ClogRecordTest(unittest.TestCase):
         [r] = self.rows(arch=[0], spinning=[1], rest_speed=5e-3)
         self.assertEqual(r["moving"], 1)
 
+    def test_the_residual_total_is_in_large_disk_weights(self):
+        # without friction: disk 0 still wedged (it stands), a disk of half the radius against the
+        # steep right hopper wall (75.5 degrees: it needs its whole weight, a quarter of disk 0's)
+        with open(os.path.join(self.dir, "config.ini"), "w") as f:
+            f.write("[silo]\naperture_half_width = 0.05\n[material]\nfriction = 0\n")
+        w = np.array([0.45, 1.36]) / math.hypot(0.45, 1.36)
+        inward = np.array([-w[1], w[0]])
+        small = np.array([0.05, 0.0]) + 0.5 * w + 0.5 * R * inward
+        disks = [{"id": 0, "radius": R, "x": self.positions[0][0], "y": self.positions[0][1]},
+                 {"id": 1, "radius": 0.5 * R, "x": small[0], "y": small[1]}]
+        with open(os.path.join(self.dir, "arches.jsonl"), "w") as f:
+            f.write(json.dumps({"index": 0, "time": 1.0, "found": True, "disks": [disks[0]],
+                                "all": disks}) + "\n")
+        [r] = cst.clog_rows(self.dir, 1e-6, 0.0)
+        self.assertEqual((r["in_contact"], r["unbalanced"], r["arch_unbalanced"]), (2, 1, 0))
+        self.assertAlmostEqual(r["residual_weights"], 0.25, delta=1e-7)
+
     def squeeze(self):
         """Disk 0 moves, far off; disk 1 (the arch) hangs against the right silo wall, disk 2
         beside it: strict, the arch needs its weight; lenient, disk 2 can press it on the wall."""
