@@ -20,13 +20,14 @@ A disk that needs a residual above 1e-5 of its weight cannot stand where it is. 
 without any contact are counted apart ("free": falling, re-injected, or rattling in a cage). They
 need their whole weight and say nothing about the pile. Where the least total residual can sit
 on several disks (the L1 optimum need not be unique), the ARCH's share is the least the arch can
-carry among all force sets of that least total (a second linear problem; it minimises the arch's
-total in units of the largest weight, while each disk is judged against its own, so with disks of
-two sizes a share just above a small disk's threshold may still depend on the optimum found).
+carry among all force sets of that least total (a second linear problem, minimising the sum of
+the arch disks' residuals, each over its own weight, the unit each is judged in).
 "The arch stands" thus
 means: whatever the pile cannot do, the arch's disks need no residual of their own. A third
 problem leaves the other disks' residuals free: does the arch stand under SOME compressive load
-from the disks touching it (the most lenient reading). Arches with a moving disk are counted
+from the disks touching it (the most lenient reading). The count of the pile's disks that need
+a residual comes from whichever least-total optimum HiGHS returns (only "none" is unique).
+Arches with a moving disk are counted
 apart; a clog HiGHS finds no answer for is named and left out of the counts.
 
     python3 clog_statics.py RUN [RUN ...] [--gap 1e-6] [--rho 1e-4] [--rest-speed S] [--csv OUT]
@@ -95,7 +96,7 @@ def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
     if arch is not None and len(arch):
         charged = np.zeros(ncol)
         for d in arch:
-            charged[2 * nc + 5 * d:2 * nc + 5 * d + 5] = 1.0
+            charged[2 * nc + 5 * d:2 * nc + 5 * d + 5] = 1.0 / w[d]  # in its own weight
         if alone:  # the other disks' residuals free: any load they could put on the arch
             r = solve(charged, A_ub, b_ub)
         else:  # keep the least total, up to a margin far below the arch disks' threshold
