@@ -78,6 +78,14 @@ def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
     optima of the least total; with `alone` too, the least those disks need whatever the other
     disks need (their residuals free: any compressive load the disks touching them could
     give)."""
+    least, strict, lenient = arch_shares(cs, weight, up, mu, rho, arch or [])
+    return least if not arch else lenient if alone else strict
+
+
+def arch_shares(cs, weight, up, mu, rho, arch):
+    """The three answers of residuals() at once, from one solution of the least total: (least,
+    strict, lenient), each per disk over its own weight (strict and lenient are `least` when
+    `arch` is empty)."""
     m, nc = len(weight), len(cs)
     A_eq, beq, A_ub, b_ub, bounds, w = balance_rows(cs, weight, up, mu, rho, slack=True)
     ncol = A_eq.shape[1]  # N_c, T_c per contact; sx+, sx-, sy+, sy-, u per disk
@@ -92,19 +100,23 @@ def residuals(cs, weight, up, mu, rho, arch=None, alone=False):
                 return r
         raise LpFailure(f"clog_statics: the residual problem failed: {r.message}")
 
-    r = solve(total, A_ub, b_ub)
-    if arch is not None and len(arch):
-        charged = np.zeros(ncol)
-        for d in arch:
-            charged[2 * nc + 5 * d:2 * nc + 5 * d + 5] = 1.0 / w[d]  # in its own weight
-        if alone:  # the other disks' residuals free: any load they could put on the arch
-            r = solve(charged, A_ub, b_ub)
-        else:  # keep the least total, up to a margin far below the arch disks' threshold
-            margin = max(1e-7 * min(w[d] for d in arch), 1e-9)
-            r = solve(charged, vstack([A_ub, lil_matrix(total)]).tocsr(),
-                      np.append(b_ub, r.fun + margin))
-    slack = r.x[2 * nc:].reshape(m, 5).sum(axis=1)
-    return slack / w  # over each disk's own weight
+    def per_disk(r):
+        return r.x[2 * nc:].reshape(m, 5).sum(axis=1) / w  # over each disk's own weight
+
+    first = solve(total, A_ub, b_ub)
+    least = per_disk(first)
+    if not len(arch):
+        return least, least, least
+    charged = np.zeros(ncol)
+    for d in arch:
+        charged[2 * nc + 5 * d:2 * nc + 5 * d + 5] = 1.0 / w[d]  # in its own weight
+    # strict: keep the least total, up to a margin far below the arch disks' threshold
+    margin = max(1e-7 * min(w[d] for d in arch), 1e-9)
+    strict = per_disk(solve(charged, vstack([A_ub, lil_matrix(total)]).tocsr(),
+                            np.append(b_ub, first.fun + margin)))
+    # lenient: the other disks' residuals free, any load they could put on the arch
+    lenient = per_disk(solve(charged, A_ub, b_ub))
+    return least, strict, lenient
 
 
 def at_rest_test(engine, rest_speed):
@@ -167,9 +179,7 @@ def clog_rows(run, gap, rho, rest_speed=None):
         failed = False
         try:
             if len(rest):
-                res = residuals(cs, rad ** 2, up, mu, rho)
-                arch_res = residuals(cs, rad ** 2, up, mu, rho, arch) if arch else res
-                alone = residuals(cs, rad ** 2, up, mu, rho, arch, alone=True) if arch else res
+                res, arch_res, alone = arch_shares(cs, rad ** 2, up, mu, rho, arch)
             else:
                 res = arch_res = alone = np.zeros(0)
         except LpFailure as e:
