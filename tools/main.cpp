@@ -28,6 +28,8 @@ const char* kUsage =
     "                 arches hold? (--engine, --for T, --trials N)\n"
     "  arch-finder RUN... --tolerance T   find the arches of a run's clogged states again with\n"
     "                 another contact tolerance: which removals would change\n"
+    "  clog-statics RUN...   do a run's clogged states stand by statics: the least residual\n"
+    "                 forces of the disks at rest, and the arch's share (Python, scipy)\n"
     "  config         print every setting with its default and documentation (an INI file)\n"
     "  analyze DIR    report.md and the paper's figures from a sweep (Python, matplotlib)\n"
     "  crosscheck     both engines on the same realizations, compared (Python)\n"
@@ -85,6 +87,8 @@ int main(int argc, char** argv) {
     if (cmd == "arch-finder") return clogsim::arch_finder_command(args);
     for (const char* py : {"analyze", "snapshot", "movie", "crosscheck"})
       if (cmd == py) return clogsim::python_command(cmd, self_path(argv[0]), args);
+    if (cmd == "clog-statics")  // tools/py/clog_statics.py
+      return clogsim::python_command("clog_statics", self_path(argv[0]), args);
     std::cerr << "clogsim: unknown command '" << cmd << "'\n\n" << kUsage;
     return 2;
   } catch (const clogsim::SettingsError& e) {

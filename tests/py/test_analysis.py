@@ -680,7 +680,7 @@ class ThroughTheBinaryTest(unittest.TestCase):
     def test_commands_run_through_clogsim(self):
         binary = os.environ["CLOGSIM_TEST_BINARY"]
         env = dict(os.environ, CLOGSIM_PY_DIR=PY)
-        for cmd in ("analyze", "crosscheck"):
+        for cmd in ("analyze", "crosscheck", "clog-statics"):
             res = subprocess.run([binary, cmd, "--help"], capture_output=True, text=True,
                                  env=env, timeout=120)
             self.assertEqual(res.returncode, 0, res.stderr)

@@ -30,7 +30,8 @@ a residual comes from whichever least-total optimum HiGHS returns (only "none" i
 Arches with a moving disk are counted
 apart; a clog HiGHS finds no answer for is named and left out of the counts.
 
-    python3 clog_statics.py RUN [RUN ...] [--gap 1e-6] [--rho 1e-4] [--rest-speed S] [--csv OUT]
+    clogsim clog-statics RUN [RUN ...] [--gap 1e-6] [--rho 1e-4] [--rest-speed S] [--csv OUT]
+    (or python3 tools/py/clog_statics.py with the same arguments)
 
 One line per clog: its time, the moving disks, the disks at rest with and without contacts, how
 many need a residual (and the sum of all residuals in units of one large disk's weight), how
@@ -217,7 +218,8 @@ def clog_rows(run, gap, rho, rest_speed=None):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap = argparse.ArgumentParser(prog="clogsim clog-statics", description=__doc__,
+                                 formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("runs", nargs="+", help="run folders with arches.jsonl and config.ini")
     ap.add_argument("--gap", type=float, default=1e-6,
                     help="contact: gap below this fraction of the smaller radius (default 1e-6, "
