@@ -54,7 +54,7 @@ import numpy as np  # noqa: E402
 from scipy.optimize import linprog  # noqa: E402
 from scipy.sparse import lil_matrix, vstack  # noqa: E402
 
-from pile_statics import balance_rows, contacts  # noqa: E402
+from pile_statics import balance_rows, contacts, run_setup  # noqa: E402
 
 UNBALANCED = 1e-5  # residual / own weight above which a disk cannot stand
 # HiGHS's feasibility tolerances (default 1e-7), in units of the largest weight: tight enough
@@ -153,11 +153,7 @@ def read_records(path):
 
 
 def clog_rows(run, gap, rho, rest_speed=None):
-    from draw import Silo
-    from trajectory import read_ini
-    config = read_ini(os.path.join(run, "config.ini"))
-    walls = [(np.array(p, float), np.array(q, float)) for p, q in Silo.from_config(config).walls()]
-    mu = float(config.get("material.friction", 0.5))
+    config, walls, mu = run_setup(run)
     up = np.array([0.0, 1.0])
     engine = config.get("run.engine", "edmd")
     skin = float(config.get("box2d.edge_radius", 0.01)) if engine == "box2d" else 0.0

@@ -66,6 +66,15 @@ def contacts(pos, rad, walls, gap, skin=0.0):
     return out
 
 
+def run_setup(run):
+    """A run folder's config.ini (as a dict), its four silo walls and its friction."""
+    from draw import Silo
+    from trajectory import read_ini
+    config = read_ini(os.path.join(run, "config.ini"))
+    walls = [(np.array(p, float), np.array(q, float)) for p, q in Silo.from_config(config).walls()]
+    return config, walls, float(config.get("material.friction", 0.5))
+
+
 def balance_rows(cs, weight, up, mu, rho, slack=False):
     """The linear rows of the joint equilibrium (as events/group_statics.cpp builds them): unknowns
     N_c >= 0 and T_c per contact; per disk the force balance (equalities, weights in units of the
@@ -148,11 +157,8 @@ def main():
                          "1e-6 R) at which it stands")
     a = ap.parse_args()
     if os.path.isdir(a.source):
-        from draw import Silo
-        from trajectory import read_ini, read_trajectory
-        config = read_ini(os.path.join(a.source, "config.ini"))
-        walls = [(np.array(p, float), np.array(q, float)) for p, q in Silo.from_config(config).walls()]
-        mu = float(config.get("material.friction", 0.5))
+        from trajectory import read_trajectory
+        _, walls, mu = run_setup(a.source)
         up = np.array([0.0, 1.0])
         frames = read_trajectory(os.path.join(a.source, "trajectory.xyz"))
         previous = None
