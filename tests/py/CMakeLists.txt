@@ -1,8 +1,14 @@
 # The Python analysis commands (tools/py: clogsim analyze, clogsim crosscheck) on synthetic sweep
 # folders. They need python3 with numpy, scipy and matplotlib (Debian's python3-numpy,
 # python3-scipy, python3-matplotlib; a python3 earlier on PATH without them hands over to
-# /usr/bin/python3). One CTest test per test class, so that they run in parallel.
-foreach(case SurvivalTest AnalyzeTest CrosscheckTest ThroughTheBinaryTest)
+# /usr/bin/python3). One CTest test per test class, so that they run in parallel; the classes are
+# read from the file, so that a new one cannot be left out (EgressTest and IniTest once were).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py analysis_classes
+     REGEX "^class [A-Za-z0-9_]+Test\\(")
+list(TRANSFORM analysis_classes REPLACE "^class ([A-Za-z0-9_]+Test)\\(.*$" "\\1")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py)
+foreach(case ${analysis_classes})
   add_test(NAME py_analysis_${case}
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py -v ${case})
   set_tests_properties(py_analysis_${case} PROPERTIES LABELS unit TIMEOUT 600

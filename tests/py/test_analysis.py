@@ -37,6 +37,36 @@ def run_tool(script, *args, env=None):
                           env=e, timeout=300)
 
 
+class ArchesJsonlTest(unittest.TestCase):
+    """arches.jsonl as clogsim_data.read_arches reads it: records with "found": false are left out,
+    so is an unfinished last line (no newline); any other line that is not JSON is refused."""
+
+    def folder_with_arches(self, root, text):
+        write_run(root, "edmd", 0.4, 0.0, 0, 1, 1, 0, 0)
+        folder = os.path.join(root, "runs", "edmd_r0.4_chi0_0")
+        with open(os.path.join(folder, "arches.jsonl"), "w") as f:
+            f.write(text)
+        return folder
+
+    def test_found_records_are_read_and_a_cut_last_line_left_out(self):
+        good = json.dumps(arch(1, 175.0)) + "\n"
+        lost = json.dumps({"index": 1, "time": 12.0, "found": False, "disks": []}) + "\n"
+        for tail in ("", good[:30]):
+            with tempfile.TemporaryDirectory() as d:
+                folder = self.folder_with_arches(d, good + lost + good + tail)
+                got = cd.read_arches(folder)
+                self.assertEqual([a["n_added"] for a in got], [1, 1], repr(tail))
+
+    def test_a_malformed_complete_line_is_refused(self):
+        good = json.dumps(arch(1, 175.0)) + "\n"
+        for text in (good[:30] + "\n" + good, good + good[:30] + "\n"):
+            with tempfile.TemporaryDirectory() as d:
+                folder = self.folder_with_arches(d, text)
+                with self.assertRaises(cd.DataError) as e:
+                    cd.read_arches(folder)
+                self.assertIn(os.path.join(folder, "arches.jsonl") + ", line ", str(e.exception))
+
+
 def write_run(root, engine, r, chi, i, q, q_tilde, arches, added_per_arch, exits=None,
               arch_records=None):
     """One results row (returned) and its run folder."""

@@ -134,22 +134,15 @@ def at_rest_test(engine, rest_speed):
 
 
 def read_records(path):
-    """The records of arches.jsonl; an unfinished last line (a run killed mid-write) is dropped,
-    any other line that is not JSON is an error naming it."""
-    with open(path) as f:
-        lines = f.read().split("\n")
-    out = []
-    for n, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
-        try:
-            out.append(json.loads(line))
-        except json.JSONDecodeError:
-            if n == len(lines):  # no newline after it: cut short
-                print(f"clog_statics: {path}: line {n} is cut short: left out", file=sys.stderr)
-                continue
-            raise SystemExit(f"clog_statics: {path}, line {n}: not a JSON record")
-    return out
+    """The records of arches.jsonl (clogsim_data.read_jsonl): an unfinished last line is left out
+    and said; any other line that is not JSON ends the program, naming it."""
+    try:
+        records, cut_short = clogsim_data.read_jsonl(path)
+    except clogsim_data.DataError as e:
+        raise SystemExit(f"clog_statics: {e}")
+    if cut_short:
+        print(f"clog_statics: {path}: its last line is cut short: left out", file=sys.stderr)
+    return records
 
 
 def clog_rows(run, gap, rho, rest_speed=None):

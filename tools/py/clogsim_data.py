@@ -294,24 +294,33 @@ def original_gaps(folder: str):
     return np.round(np.diff(t), 9) if t.size >= 2 else np.zeros(0)
 
 
-def read_arches(folder: str) -> list:
-    """The found arches of arches.jsonl (records with "found": false are skipped)."""
-    path = os.path.join(folder, "arches.jsonl")
-    out = []
-    if not os.path.isfile(path):
-        return out
+def read_jsonl(path: str):
+    """The records of a JSON-lines file (arches.jsonl) and whether its last line was cut short.
+    Only an unfinished last line (no newline after it: a run killed mid-write) is left out; any
+    other line that is not JSON raises DataError naming it."""
     with open(path) as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            try:
-                a = json.loads(line)
-            except json.JSONDecodeError:
-                continue  # a truncated last line
-            if a.get("found", bool(a.get("disks"))):
-                out.append(a)
-    return out
+        lines = f.read().split("\n")
+    records, cut_short = [], False
+    for n, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            records.append(json.loads(line))
+        except json.JSONDecodeError:
+            if n < len(lines):
+                raise DataError(f"{path}, line {n}: not a JSON record")
+            cut_short = True
+    return records, cut_short
+
+
+def read_arches(folder: str) -> list:
+    """The found arches of arches.jsonl (records with "found": false are skipped; see read_jsonl
+    for lines that are not JSON)."""
+    path = os.path.join(folder, "arches.jsonl")
+    if not os.path.isfile(path):
+        return []
+    records, _ = read_jsonl(path)
+    return [a for a in records if a.get("found", bool(a.get("disks")))]
 
 
 def read_summary(folder: str) -> dict:
