@@ -44,6 +44,15 @@ target_include_directories(clogsim_lib PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY
 target_link_libraries(clogsim_lib PUBLIC clogsim_flags Eigen3::Eigen nlohmann_json::nlohmann_json
                                          GSL::gsl ${GLPK_LIBRARY})
 target_include_directories(clogsim_lib PRIVATE ${GLPK_INCLUDE_DIR})
+# The commit the binary is built from (core/build_id.hpp), looked up at every build.
+set(CLOGSIM_BUILD_ID_SOURCE ${CMAKE_BINARY_DIR}/generated/core/build_id.cpp)
+add_custom_target(clogsim_build_id
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CLOGSIM_BUILD_ID_SOURCE}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/build_id.cmake
+                  BYPRODUCTS ${CLOGSIM_BUILD_ID_SOURCE}
+                  COMMENT "clogsim build id" VERBATIM)
+target_sources(clogsim_lib PRIVATE ${CLOGSIM_BUILD_ID_SOURCE})
+add_dependencies(clogsim_lib clogsim_build_id)
 if(CLOGSIM_TESTS)
   enable_testing()  # before validation/, whose programs register tests too
 endif()

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/build_id.hpp"
 #include "core/settings.hpp"
 #include "core/version.hpp"
 #include "tools/commands.hpp"
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmd == "--version") {
-      std::cout << "clogsim " << clogsim::kVersion << "\n";
+      std::cout << "clogsim " << clogsim::kVersion << " (build " << clogsim::build_id() << ")\n";
       return 0;
     }
     if (cmd == "run") return clogsim::run_command(args);

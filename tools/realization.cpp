@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/build_id.hpp"
 #include "core/experiment.hpp"
 #include "core/run_output.hpp"
 #include "core/trajectory.hpp"
@@ -93,7 +94,8 @@ using FileLengths = std::vector<std::pair<fs::path, std::uintmax_t>>;
 // Set the engine back to the checkpoint of `dir` and check that the files are at least as long as
 // it says, into `lengths` (cut_to_checkpoint cuts them); returns the experiment's state.
 ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& settings,
-                                   Engine& engine, double& wall_before, FileLengths& lengths) {
+                                   Engine& engine, double& wall_before, FileLengths& lengths,
+                                   std::vector<std::string>& builds) {
   const nlohmann::json cp = read_checkpoint(dir);
   const std::string where = (dir / kCheckpointFile).string();
   try {
@@ -117,6 +119,9 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     const ExperimentState state = experiment_state_from_json(cp.at("experiment"));
     engine.restore_state(cp.at("engine"));
     wall_before = cp.at("wall_seconds").get<double>();
+    // (checkpoints written before builds were recorded have none)
+    builds = cp.contains("builds") ? cp.at("builds").get<std::vector<std::string>>()
+                                   : std::vector<std::string>{kBuildUnrecorded};
     lengths.clear();  // all checked before any is cut
     for (const auto& [name, size] : cp.at("files").items()) {
       lengths.emplace_back(dir / name, size.get<std::uintmax_t>());
@@ -189,11 +194,27 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
   ExperimentState resume_from;
   double wall_before = 0.0;  // of the process(es) before a resume
   FileLengths checkpoint_lengths;
+  // The builds of clogsim that ran this realization, in order (one, unless it was continued by
+  // another binary: then it is reproducible only by running the same builds over the same spans).
+  std::vector<std::string> builds;
   if (options.resume)
-    resume_from = restore_checkpoint(dir, settings, *engine, wall_before, checkpoint_lengths);
+    resume_from =
+        restore_checkpoint(dir, settings, *engine, wall_before, checkpoint_lengths, builds);
   else
-    write_file_atomically(dir / "config.ini",
-                          "# clogsim " + std::string(kVersion) + " resolved configuration\n" + ini);
+    write_file_atomically(dir / "config.ini", "# clogsim " + std::string(kVersion) + " (build " +
+                                                  build_id() + ") resolved configuration\n" + ini);
+  if (builds.empty() || builds.back() != build_id()) {
+    if (!builds.empty()) {
+      const std::string before = builds.back() == kBuildUnrecorded
+                                     ? std::string("an earlier build (not recorded)")
+                                     : "build " + builds.back();
+      std::fprintf(stderr,
+                   "clogsim: %s was run by %s and is continued by build %s: its summary lists "
+                   "both (\"builds\")\n",
+                   dir.string().c_str(), before.c_str(), build_id());
+    }
+    builds.emplace_back(build_id());
+  }
 
   const auto start = std::chrono::steady_clock::now();
   auto wall = [&] {
@@ -210,6 +231,8 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
     const long ea = complete ? result.exits_added : last.exits_added;
     const long na = complete ? result.arches_removed : last.arches_removed;
     nlohmann::json j = {{"clogsim_version", kVersion},
+                        {"clogsim_build", build_id()},
+                        {"builds", builds},
                         {"complete", complete},
                         {"engine", engine->name()},
                         {"seed", config.run.seed},
@@ -286,9 +309,13 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
     nlohmann::json files = {{"egress.csv", fs::file_size(dir / "egress.csv")},
                             {"arches.jsonl", fs::file_size(dir / "arches.jsonl")}};
     if (trajectory) files[kTrajectoryFile] = fs::file_size(dir / kTrajectoryFile);
-    const nlohmann::json cp = {
-        {"version", kCheckpointVersion},     {"settings", settings}, {"experiment", to_json(s)},
-        {"engine", std::move(engine_state)}, {"files", files},       {"wall_seconds", wall()}};
+    const nlohmann::json cp = {{"version", kCheckpointVersion},
+                               {"settings", settings},
+                               {"experiment", to_json(s)},
+                               {"engine", std::move(engine_state)},
+                               {"files", files},
+                               {"wall_seconds", wall()},
+                               {"builds", builds}};
     const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
     write_file_atomically(dir / kCheckpointFile, std::string(bytes.begin(), bytes.end()));
   };

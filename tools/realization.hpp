@@ -21,6 +21,10 @@ struct RealizationOptions {
   bool resume = false;
 };
 
+/// The first of the "builds" of a realization continued from a checkpoint written before builds
+/// were recorded (core/build_id.hpp).
+inline constexpr const char* kBuildUnrecorded = "unrecorded";
+
 /// The file a run's checkpoint is kept in, inside its folder (removed when the run completes).
 inline constexpr const char* kCheckpointFile = "checkpoint.cbor";
 

@@ -36,6 +36,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/build_id.hpp"
 #include "core/experiment.hpp"
 #include "core/random.hpp"
 #include "core/run_output.hpp"
@@ -224,7 +225,8 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
 
 std::string SweepPlan::resolved_ini() const {
   std::ostringstream os;
-  os << "# clogsim " << kVersion << " sweep: the resolved sweep config. run.engine, run.seed,\n"
+  os << "# clogsim " << kVersion << " (build " << build_id()
+     << ") sweep: the resolved sweep config. run.engine, run.seed,\n"
      << "# run.out, experiment.size_ratio and experiment.mixing_ratio are set per realization.\n";
   std::istringstream in(base_.registry.to_ini());
   std::string line, section, comment;

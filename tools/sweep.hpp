@@ -138,6 +138,9 @@ struct RealizationStatus {
   /// The event-driven engine's energy audit so far (summary.json counters "energy_gains"):
   /// collisions that added energy; -1 where the summary has none (Box2D, or older binaries).
   long long energy_gains = -1;
+  /// The builds of clogsim that ran it, in order (summary.json "builds"); empty where the summary
+  /// has none (older binaries).
+  std::vector<std::string> builds;
 };
 /// Every realization of the plan, in canonical order, as its folder in DIR stands. Reads only.
 std::vector<RealizationStatus> sweep_status(const SweepPlan& plan,

@@ -72,6 +72,7 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
         if (const long long n = event_count(j); n >= 0) s.events = double(n);
         if (j.contains("counters") && j["counters"].contains("energy_gains"))
           s.energy_gains = j["counters"]["energy_gains"].get<long long>();
+        if (j.contains("builds")) s.builds = j["builds"].get<std::vector<std::string>>();
       } catch (const std::exception&) {
         s.reached = std::numeric_limits<double>::quiet_NaN();
       }
@@ -180,6 +181,30 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
            (flagged.empty() ? std::string("no collision added energy")
                             : "collisions that added energy in " + flagged + ": an engine defect") +
            ".\n";
+  // Which code ran them: realizations grouped by their sequence of builds. One continued by
+  // another build is reproducible only by the same builds over the same spans, and is named.
+  std::map<std::string, std::vector<std::string>> by_builds;
+  for (const auto& r : rows) {
+    if (r.progress == Progress::kNotStarted || r.progress == Progress::kOtherSettings) continue;
+    std::string seq;
+    for (const auto& b : r.builds) seq += (seq.empty() ? "" : " then ") + b;
+    by_builds[r.builds.empty() ? std::string("not recorded (older binaries)") : seq].push_back(
+        r.name);
+  }
+  if (!by_builds.empty()) {
+    out += "Builds (summary.json \"builds\"):";
+    std::string sep = " ";
+    for (const auto& [seq, names] : by_builds) {
+      out += sep + seq + " in " + std::to_string(names.size());
+      if (seq.find(" then ") != std::string::npos) {
+        out += " (continued by another build:";
+        for (const auto& n : names) out += " " + n;
+        out += ")";
+      }
+      sep = "; ";
+    }
+    out += ".\n";
+  }
   return out;
 }
 

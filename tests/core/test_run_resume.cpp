@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/build_id.hpp"
 #include "core/settings.hpp"
 #include "tests/support/files.hpp"
 #include "tools/commands.hpp"
@@ -228,6 +229,60 @@ TEST(RunResume, RefusesAFolderThatAnotherProcessHolds) {
   EXPECT_EQ(run_command({"--resume", dir.string(), "-q"}), 0) << "once the other has ended";
   fs::remove_all(dir);
   fs::remove(lock_file);
+}
+
+// Every run names the build that ran it (core/build_id.hpp) in config.ini and summary.json; one
+// continued by another build lists both, in order, and one whose checkpoint predates the record
+// starts its list with "unrecorded". A resume by the same build adds nothing (the first test
+// compares the resumed summary with the whole run's).
+TEST(RunResume, ARunNamesTheBuildsThatRanIt) {
+  const fs::path dir = fs::temp_directory_path() / "clogsim_run_resume_builds";
+  fs::remove_all(dir);
+  Configuration config;
+  configure(config, dir);
+  std::atomic<bool> stop{false};
+  StopAt stopper;
+  stopper.at = 1.5;
+  stopper.flag = &stop;
+  RealizationOptions options;
+  options.stop = &stop;
+  options.frames = &stopper;
+  const nlohmann::json cut = run_realization(config, dir, options);
+  ASSERT_TRUE(cut["interrupted"].get<bool>());
+  const std::string id = build_id();
+  ASSERT_FALSE(id.empty());
+  EXPECT_EQ(cut["clogsim_build"], id);
+  EXPECT_EQ(cut["builds"], nlohmann::json::array({id}));
+  const std::string ini = slurp(dir / "config.ini");
+  EXPECT_NE(ini.substr(0, ini.find('\n')).find("(build " + id + ")"), std::string::npos) << ini;
+
+  const fs::path cp_file = dir / kCheckpointFile;
+  const std::string cp_bytes = slurp(cp_file);
+  ASSERT_EQ(nlohmann::json::from_cbor(cp_bytes)["builds"], nlohmann::json::array({id}));
+  const std::string egress = slurp(dir / "egress.csv"), arches = slurp(dir / "arches.jsonl"),
+                    summary = slurp(dir / "summary.json");
+  auto restore = [&] {  // the stopped run as it was
+    test_support::write(dir / "egress.csv", egress);
+    test_support::write(dir / "arches.jsonl", arches);
+    test_support::write(dir / "summary.json", summary);
+  };
+  for (const auto& [before, expected] :
+       {std::pair{nlohmann::json::array({"0123456789ab", "ba9876543210-modified"}),
+                  nlohmann::json::array({"0123456789ab", "ba9876543210-modified", id})},
+        std::pair{nlohmann::json(), nlohmann::json::array({kBuildUnrecorded, id})}}) {
+    restore();
+    test_support::write_changed_checkpoint(cp_file, cp_bytes, [&](nlohmann::json& cp) {
+      if (before.is_null())
+        cp.erase("builds");
+      else
+        cp["builds"] = before;
+    });
+    EXPECT_EQ(run_command({"--resume", dir.string(), "-q"}), 0);
+    const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
+    EXPECT_EQ(s["builds"], expected) << before;
+    EXPECT_EQ(s["clogsim_build"], id);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

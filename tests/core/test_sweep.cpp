@@ -22,6 +22,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/build_id.hpp"
 #include "core/settings.hpp"
 #include "tests/support/files.hpp"
 #include "tools/commands.hpp"
@@ -597,6 +598,24 @@ TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
   EXPECT_NE(status_table(sweep_status(*plan, out))
                 .find("in the 2 realizations that record it: no collision added energy."),
             std::string::npos);
+  // The builds that ran them: all by this one (chi = 0.4 #0 is gone, #1 has other settings),
+  // then one summary as an older binary wrote it (no "builds") and one continued by this build.
+  const std::string id = build_id();
+  EXPECT_NE(status_table(rows).find("Builds (summary.json \"builds\"): " + id + " in 4.\n"),
+            std::string::npos)
+      << status_table(rows);
+  edit_summary("box2d_r0.4_chi0_0", [](nlohmann::json& j) { j.erase("builds"); });
+  edit_summary("box2d_r0.4_chi0_2", [&](nlohmann::json& j) {
+    j["builds"] = nlohmann::json::array({"0123456789ab", id});
+  });
+  rows = sweep_status(*plan, out);
+  EXPECT_EQ(rows[2].builds, (std::vector<std::string>{"0123456789ab", id}));
+  EXPECT_TRUE(rows[0].builds.empty());
+  EXPECT_NE(status_table(rows).find("Builds (summary.json \"builds\"): 0123456789ab then " + id +
+                                    " in 1 (continued by another build: box2d_r0.4_chi0_2); " + id +
+                                    " in 2; not recorded (older binaries) in 1.\n"),
+            std::string::npos)
+      << status_table(rows);
   // No partial with a pace and nothing finished: the cost is unknown, and said so.
   EXPECT_TRUE(std::isnan(remaining_core_seconds({})));
   // Through the command line; a folder that is not a sweep is refused.
