@@ -222,6 +222,31 @@ class ClogRecordTest(unittest.TestCase):
         self.assertIsNone(r["unbalanced"])
         self.assertIsNone(r["arch_unbalanced"])
 
+    def test_an_answer_with_numerical_difficulties_is_not_taken(self):
+        # HiGHS status 4 ("numerical difficulties") comes with some x: the next solver of SOLVERS
+        # is asked instead, and the answer is the one the first would have given.
+        [want] = self.squeeze()
+        real = cst.linprog
+        calls = []
+
+        def troubled(*args, **kwargs):
+            r = real(*args, **kwargs)
+            calls.append(r.status)
+            if len(calls) % 2 == 1:  # the first solver of every problem
+                r.status, r.x = 4, r.x + 5.0
+            return r
+        before = cst.FALLBACKS[0]
+        cst.linprog = troubled
+        try:
+            [r] = self.squeeze()
+        finally:
+            cst.linprog = real
+        self.assertEqual(len(calls), 6)  # three problems, each solved twice
+        self.assertEqual(cst.FALLBACKS[0] - before, 3)
+        for k in ("unbalanced", "arch_unbalanced", "arch_unbalanced_alone"):
+            self.assertEqual(r[k], want[k], k)
+        self.assertAlmostEqual(r["arch_residual"], want["arch_residual"], delta=1e-9)
+
     def test_main_counts_the_arches_that_stand_either_way(self):
         self.squeeze()
         out = io.StringIO()
