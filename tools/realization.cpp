@@ -88,6 +88,19 @@ nlohmann::json read_checkpoint(const fs::path& dir) {
   }
 }
 
+// The builds a checkpoint lists. One written before builds were recorded has none; a list that is
+// not one of strings is said and taken as unrecorded: the record must not cost the run.
+std::vector<std::string> recorded_builds(const nlohmann::json& cp, const std::string& where) {
+  if (!cp.contains("builds")) return {kBuildUnrecorded};
+  const nlohmann::json& b = cp["builds"];
+  bool strings = b.is_array() && !b.empty();
+  for (const auto& x : b) strings = strings && x.is_string();
+  if (strings) return b.get<std::vector<std::string>>();
+  std::fprintf(stderr, "clogsim: %s lists its builds as %s, not as a list of names: taken as %s\n",
+               where.c_str(), b.dump().c_str(), kBuildUnrecorded);
+  return {kBuildUnrecorded};
+}
+
 /// The output files of a run and their lengths at its checkpoint.
 using FileLengths = std::vector<std::pair<fs::path, std::uintmax_t>>;
 
@@ -119,9 +132,7 @@ ExperimentState restore_checkpoint(const fs::path& dir, const nlohmann::json& se
     const ExperimentState state = experiment_state_from_json(cp.at("experiment"));
     engine.restore_state(cp.at("engine"));
     wall_before = cp.at("wall_seconds").get<double>();
-    // (checkpoints written before builds were recorded have none)
-    builds = cp.contains("builds") ? cp.at("builds").get<std::vector<std::string>>()
-                                   : std::vector<std::string>{kBuildUnrecorded};
+    builds = recorded_builds(cp, where);
     lengths.clear();  // all checked before any is cut
     for (const auto& [name, size] : cp.at("files").items()) {
       lengths.emplace_back(dir / name, size.get<std::uintmax_t>());

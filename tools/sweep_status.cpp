@@ -72,7 +72,11 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
         if (const long long n = event_count(j); n >= 0) s.events = double(n);
         if (j.contains("counters") && j["counters"].contains("energy_gains"))
           s.energy_gains = j["counters"]["energy_gains"].get<long long>();
-        if (j.contains("builds")) s.builds = j["builds"].get<std::vector<std::string>>();
+        try {  // (on its own: a bad record of builds must not hide the progress)
+          if (j.contains("builds")) s.builds = j["builds"].get<std::vector<std::string>>();
+        } catch (const std::exception&) {
+          s.builds = {"(unreadable)"};
+        }
       } catch (const std::exception&) {
         s.reached = std::numeric_limits<double>::quiet_NaN();
       }
@@ -185,7 +189,9 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
   // another build is reproducible only by the same builds over the same spans, and is named.
   std::map<std::string, std::vector<std::string>> by_builds;
   for (const auto& r : rows) {
-    if (r.progress == Progress::kNotStarted || r.progress == Progress::kOtherSettings) continue;
+    if (r.progress == Progress::kNotStarted || r.progress == Progress::kOtherSettings ||
+        r.progress == Progress::kStarting)  // (no summary yet)
+      continue;
     std::string seq;
     for (const auto& b : r.builds) seq += (seq.empty() ? "" : " then ") + b;
     by_builds[r.builds.empty() ? std::string("not recorded (older binaries)") : seq].push_back(

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "core/build_id.hpp"
 #include "core/settings.hpp"
@@ -266,18 +267,31 @@ TEST(RunResume, ARunNamesTheBuildsThatRanIt) {
     test_support::write(dir / "arches.jsonl", arches);
     test_support::write(dir / "summary.json", summary);
   };
-  for (const auto& [before, expected] :
-       {std::pair{nlohmann::json::array({"0123456789ab", "ba9876543210-modified"}),
-                  nlohmann::json::array({"0123456789ab", "ba9876543210-modified", id})},
-        std::pair{nlohmann::json(), nlohmann::json::array({kBuildUnrecorded, id})}}) {
+  // (a record of builds that is not a list of names is said and taken as unrecorded: it must not
+  // cost the run; null stands for a checkpoint without the record)
+  const nlohmann::json unrecorded = nlohmann::json::array({kBuildUnrecorded, id});
+  for (const auto& [before, expected, said] :
+       {std::tuple{
+            nlohmann::json::array({"0123456789ab", "ba9876543210-modified-0badc0de"}),
+            nlohmann::json::array({"0123456789ab", "ba9876543210-modified-0badc0de", id}),
+            "was run by build ba9876543210-modified-0badc0de and is continued by build " + id},
+        std::tuple{nlohmann::json(), unrecorded,
+                   "was run by an earlier build (not recorded) and is continued by build " + id},
+        std::tuple{nlohmann::json(7), unrecorded, std::string("lists its builds as 7")},
+        std::tuple{nlohmann::json::array(), unrecorded, std::string("lists its builds as []")},
+        std::tuple{nlohmann::json::array({"a", 1}), unrecorded,
+                   std::string("lists its builds as [\"a\",1]")}}) {
     restore();
     test_support::write_changed_checkpoint(cp_file, cp_bytes, [&](nlohmann::json& cp) {
       if (before.is_null())
-        cp.erase("builds");
+        ASSERT_EQ(cp.erase("builds"), 1u);
       else
         cp["builds"] = before;
     });
+    testing::internal::CaptureStderr();
     EXPECT_EQ(run_command({"--resume", dir.string(), "-q"}), 0);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find(said), std::string::npos) << err;
     const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
     EXPECT_EQ(s["builds"], expected) << before;
     EXPECT_EQ(s["clogsim_build"], id);

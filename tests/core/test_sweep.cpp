@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -611,11 +612,17 @@ TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
   rows = sweep_status(*plan, out);
   EXPECT_EQ(rows[2].builds, (std::vector<std::string>{"0123456789ab", id}));
   EXPECT_TRUE(rows[0].builds.empty());
-  EXPECT_NE(status_table(rows).find("Builds (summary.json \"builds\"): 0123456789ab then " + id +
-                                    " in 1 (continued by another build: box2d_r0.4_chi0_2); " + id +
-                                    " in 2; not recorded (older binaries) in 1.\n"),
-            std::string::npos)
-      << status_table(rows);
+  const std::string builds = status_table(rows).substr(status_table(rows).find("Builds ("));
+  for (const std::string& group :
+       {"0123456789ab then " + id + " in 1 (continued by another build: box2d_r0.4_chi0_2)",
+        " " + id + " in 2", std::string("not recorded (older binaries) in 1")})
+    EXPECT_NE(builds.find(group), std::string::npos) << group << "\n" << builds;
+  EXPECT_EQ(std::count(builds.begin(), builds.end(), ';'), 2) << builds;  // three groups
+  // A summary whose builds cannot be read keeps its progress.
+  edit_summary("box2d_r0.4_chi0_2", [&](nlohmann::json& j) { j["builds"] = 7; });
+  rows = sweep_status(*plan, out);
+  EXPECT_EQ(rows[2].progress, Progress::kDone);
+  EXPECT_EQ(rows[2].builds, (std::vector<std::string>{"(unreadable)"}));
   // No partial with a pace and nothing finished: the cost is unknown, and said so.
   EXPECT_TRUE(std::isnan(remaining_core_seconds({})));
   // Through the command line; a folder that is not a sweep is refused.

@@ -4,8 +4,11 @@
 # /usr/bin/python3). One CTest test per test class, so that they run in parallel; the classes are
 # read from the file, so that a new one cannot be left out (EgressTest and IniTest once were).
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py analysis_classes
-     REGEX "^class [A-Za-z0-9_]+Test\\(")
-list(TRANSFORM analysis_classes REPLACE "^class ([A-Za-z0-9_]+Test)\\(.*$" "\\1")
+     REGEX "^class [A-Za-z0-9_]+\\((unittest\\.)?TestCase\\)")
+list(TRANSFORM analysis_classes REPLACE "^class ([A-Za-z0-9_]+)\\(.*$" "\\1")
+if(NOT analysis_classes)
+  message(FATAL_ERROR "no unittest.TestCase class found in tests/py/test_analysis.py")
+endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py)
 foreach(case ${analysis_classes})

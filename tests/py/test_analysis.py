@@ -58,12 +58,18 @@ class ArchesJsonlTest(unittest.TestCase):
                 self.assertEqual([a["n_added"] for a in got], [1, 1], repr(tail))
 
     def test_a_malformed_complete_line_is_refused(self):
+        import trajectory
         good = json.dumps(arch(1, 175.0)) + "\n"
-        for text in (good[:30] + "\n" + good, good + good[:30] + "\n"):
+        for text in (good[:30] + "\n" + good, good + good[:30] + "\n", good + "[1, 2]\n"):
             with tempfile.TemporaryDirectory() as d:
                 folder = self.folder_with_arches(d, text)
                 with self.assertRaises(cd.DataError) as e:
                     cd.read_arches(folder)
+                self.assertIn(os.path.join(folder, "arches.jsonl") + ", line ", str(e.exception))
+                with open(os.path.join(folder, "config.ini"), "w") as f:
+                    f.write("[run]\nengine = edmd\n")
+                with self.assertRaises(trajectory.TrajectoryError) as e:  # snapshot, movie
+                    trajectory.load_run(folder, frames=False)
                 self.assertIn(os.path.join(folder, "arches.jsonl") + ", line ", str(e.exception))
 
 
@@ -337,6 +343,18 @@ class AnalyzeTest(unittest.TestCase):
         # r, chi, runs checked, escapes, deepest overlap (max, median), most outside
         self.assertIn("| 0.4 | 0.4 | 4 | 4 | 0.400, 0.250 | 3 |", report)
         self.assertIn("| 1 | 0.4 | 0 | - | - | - |", report)  # no integrity recorded
+
+    def test_a_malformed_arches_file_is_refused_with_its_name_by_analyze_and_crosscheck(self):
+        # (both engines, so that crosscheck compares, and reads, the arches)
+        write_results(self.dir, make_sweep(self.dir) + make_sweep(self.dir, "edmd"))
+        path = os.path.join(self.dir, "runs", "box2d_r0.4_chi0.4_2", "arches.jsonl")
+        with open(path, "a") as f:
+            f.write("{not json\n")
+        for tool, args in ((ANALYZE, [self.dir]), (CROSSCHECK, ["--report-only", "--out", self.dir])):
+            res = run_tool(tool, *args)
+            self.assertEqual(res.returncode, 2, res.stderr)
+            self.assertIn(path + ", line 3: not a JSON record", res.stderr)
+            self.assertNotIn("Traceback", res.stderr)
 
     def test_missing_run_folders_and_files_are_reported_not_fatal(self):
         import shutil

@@ -501,11 +501,11 @@ def main(argv=None):
             if unknown:
                 raise cd.DataError(f"{args.dir}: no results for engine(s) {', '.join(unknown)}")
             runs = [x for x in runs if x.engine in args.engine]
+        a = Analysis(args.dir, runs, args.survival_r, args.chi, args.survival_chi)
+        a.run()  # (reads every run's arches.jsonl)
     except cd.DataError as e:
         sys.stderr.write(f"clogsim analyze: {e}\n")
         return 2
-    a = Analysis(args.dir, runs, args.survival_r, args.chi, args.survival_chi)
-    a.run()
     print(f"clogsim analyze: {len(runs)} runs, engines {', '.join(a.engines)}; wrote "
           f"{os.path.join(args.dir, 'report.md')} and {len(a.written) - 1} figure files in "
           f"{a.figures_dir}")

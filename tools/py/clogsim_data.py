@@ -295,9 +295,9 @@ def original_gaps(folder: str):
 
 
 def read_jsonl(path: str):
-    """The records of a JSON-lines file (arches.jsonl) and whether its last line was cut short.
-    Only an unfinished last line (no newline after it: a run killed mid-write) is left out; any
-    other line that is not JSON raises DataError naming it."""
+    """The records (JSON objects) of a JSON-lines file (arches.jsonl) and whether its last line
+    was cut short. Only an unfinished last line (no newline after it: a run killed mid-write) is
+    left out; any other line that is not a JSON object raises DataError naming it."""
     with open(path) as f:
         lines = f.read().split("\n")
     records, cut_short = [], False
@@ -305,11 +305,15 @@ def read_jsonl(path: str):
         if not line.strip():
             continue
         try:
-            records.append(json.loads(line))
+            record = json.loads(line)
         except json.JSONDecodeError:
             if n < len(lines):
                 raise DataError(f"{path}, line {n}: not a JSON record")
             cut_short = True
+            continue
+        if not isinstance(record, dict):
+            raise DataError(f"{path}, line {n}: not a JSON object")
+        records.append(record)
     return records, cut_short
 
 

@@ -235,10 +235,11 @@ def load_run(path: str, frames: bool = True) -> RunFolder:
         exits = read_exits(os.path.join(path, "egress.csv"))
     arches = []
     if os.path.exists(os.path.join(path, "arches.jsonl")):
-        with open(os.path.join(path, "arches.jsonl"), encoding="utf-8") as f:
-            for line in f:
-                if line.endswith("\n") and line.strip():
-                    arches.append(json.loads(line))
+        from clogsim_data import DataError, read_jsonl  # (clogsim_data imports this module)
+        try:
+            arches, _ = read_jsonl(os.path.join(path, "arches.jsonl"))
+        except DataError as e:
+            raise TrajectoryError(str(e))
     run = RunFolder(path=path, config=config, summary=summary, exits=exits, arches=arches)
     if frames:
         tpath = os.path.join(path, TRAJECTORY_FILE)
