@@ -192,6 +192,24 @@ class SurvivalTest(unittest.TestCase):
                 checked += 1
         self.assertGreaterEqual(checked, 30)  # 20 Box2D, 6 mixed and 7 pure EDMD runs
 
+    def test_long_clogs_and_the_flowing_rate(self):
+        # Clog clock (clog_time 5 s, duration 20 s): exits at 0.5, 0.7, 0.9, 1.0 (added), 3.0,
+        # 9.2 and 9.45; the rule fires at 8.0, 14.45 and 19.45. Clogs of 1 s or more: 1.0-3.0 and
+        # 8.0-9.2 ended by an exit (broken), 3.0-8.0, 9.45-14.45 and 14.45-19.45 by the rule. The
+        # flowing rate counts original exits less than 1 s apart: 3 intervals in 0.65 s.
+        with tempfile.TemporaryDirectory() as d:
+            exits = [(0.5, "original"), (0.7, "original"), (0.9, "original"), (1.0, "added"),
+                     (3.0, "original"), (9.2, "original"), (9.45, "original")]
+            write_run(d, "edmd", 0.4, 0.4, 0, 1, 1, 3, 0, exits=exits)
+            folder = os.path.join(d, "runs", "edmd_r0.4_chi0.4_0")
+            with open(os.path.join(folder, "summary.json"), "w") as f:
+                json.dump({"duration": 20.0, "complete": True}, f)
+            self.assertEqual(cd.long_clogs(folder), (5, 2))
+            self.assertEqual(cd.long_clogs(folder, at_least=2.5), (3, 0))
+            self.assertAlmostEqual(cd.flowing_rate(folder), 3 / 0.65, places=12)
+            write_run(d, "edmd", 0.4, 0.4, 0, 1, 1, 0, 0, exits=[(2.0, "original")])
+            self.assertTrue(math.isnan(cd.flowing_rate(folder)))
+
     def test_a_run_whose_egress_stops_short_has_no_gaps(self):
         # pure-tc1e-8 realization 1 of the old edmd-sweep: egress.csv ends at 99 s, its summary
         # counts 688 exits to 150 s; cut gaps from it would fire the clog rule every 5 s to 150 s.

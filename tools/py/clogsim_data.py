@@ -294,6 +294,31 @@ def original_gaps(folder: str):
     return np.round(np.diff(t), 9) if t.size >= 2 else np.zeros(0)
 
 
+def long_clogs(folder: str, at_least: float = 1.0):
+    """(clogs of at least `at_least` s, how many of them an exit ended) in one run. A clog is an
+    interval of the clog clock: between consecutive instants among the exits (either species) and
+    the firings of the clog rule (clog_rule_times). One an exit ended broke by itself, under the
+    kicks; the others were ended by the rule (the arch removed) or by the end of the run."""
+    t, _ = read_egress(folder)
+    ends = sorted([(x, "exit") for x in t] + [(x, "rule") for x in clog_rule_times(folder)])
+    long, broke, last = 0, 0, 0.0
+    for x, kind in ends:
+        if x - last >= at_least:
+            long += 1
+            broke += kind == "exit"
+        last = x
+    return long, broke
+
+
+def flowing_rate(folder: str) -> float:
+    """Exits of original disks per second while grains flow: over the exit-to-exit intervals
+    shorter than 1 s (which leaves out clogs and the refill after a removal); nan without any."""
+    t, species = read_egress(folder)
+    t = sorted(t[species == "original"])
+    short = [b - a for a, b in zip(t, t[1:]) if b - a < 1.0]
+    return len(short) / sum(short) if short and sum(short) > 0 else math.nan
+
+
 def read_jsonl(path: str):
     """The records (JSON objects) of a JSON-lines file (arches.jsonl) and whether its last line
     was cut short. Only an unfinished last line (no newline after it: a run killed mid-write) is

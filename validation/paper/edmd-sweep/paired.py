@@ -10,9 +10,15 @@ rewrites as each finishes):
 2. the rest: arches removed per run (mean and standard deviation, signed-rank p), the gaps
    between consecutive exits of original disks pooled over the pairs (how many, P(gap >= 1 s),
    two-sample Kolmogorov-Smirnov p, scipy.stats.ks_2samp), and the events of the sweep over the
-   reference's, pair by pair (median and range): what the setting costs.
+   reference's, pair by pair (median and range): what the setting costs;
+3. where a difference in Q_tilde comes from: the flow rate while grains flow (exits of original
+   disks per second over exit-to-exit intervals below 1 s, clogsim_data.flowing_rate; median
+   and signed-rank p on the pairs) and the clogs of at least 1 s, pooled over the pairs, that
+   broke under the kicks (an exit ended them) rather than lasting until the 5 s rule
+   (clogsim_data.long_clogs; Fisher's exact test, scipy.stats.fisher_exact).
 usage: /usr/bin/python3 paired.py [--reference DIR] [DIR ...]"""
 import argparse
+import math
 import os
 import statistics as st
 import sys
@@ -92,6 +98,22 @@ def rest_row(name, ref, other):
             f"{np.mean(ga >= 1.0):.4f} / {np.mean(gb >= 1.0):.4f} | {ks:.3g} | {cost} |")
 
 
+def how_row(name, ref, other):
+    from scipy import stats
+    common, a, b = pairs(ref, other)
+    if not common:
+        return f"| {name} | 0 | - | - | - | - |"
+    fa, fb = [cd.flowing_rate(x.folder) for x in a], [cd.flowing_rate(y.folder) for y in b]
+    ca = [cd.long_clogs(x.folder) for x in a]
+    cb = [cd.long_clogs(y.folder) for y in b]
+    la, ba = sum(n for n, _ in ca), sum(k for _, k in ca)
+    lb, bb = sum(n for n, _ in cb), sum(k for _, k in cb)
+    fisher = stats.fisher_exact([[ba, la - ba], [bb, lb - bb]]).pvalue if la and lb else math.nan
+    return (f"| {name} | {len(common)} | {st.median(fa):.2f} / {st.median(fb):.2f} | "
+            f"{crosscheck.signed_rank(fa, fb).pvalue:.3g} | {ba} of {la} ({100 * ba / la:.0f} %) "
+            f"/ {bb} of {lb} ({100 * bb / lb:.0f} %) | {fisher:.3g} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--reference", default=os.path.join(HERE, "pure"))
@@ -107,7 +129,10 @@ def main():
     rest_header = (f"sweep | pairs | arches removed {ref_name} / sweep | signed-rank p | gaps "
                    f"{ref_name} / sweep | P(gap >= 1 s) {ref_name} / sweep | KS p (gaps) | "
                    f"events sweep / {ref_name}")
-    for k, (header, row) in enumerate(((q_header, q_row), (rest_header, rest_row))):
+    how_header = (f"sweep | pairs | flowing rate {ref_name} / sweep [1/s] | signed-rank p | "
+                  f"clogs >= 1 s broken by the kicks {ref_name} / sweep | Fisher p")
+    for k, (header, row) in enumerate(((q_header, q_row), (rest_header, rest_row),
+                                       (how_header, how_row))):
         if k:
             print()
         print(f"| {header} |")

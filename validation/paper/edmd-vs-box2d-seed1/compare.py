@@ -23,20 +23,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import clogsim_data as cd  # noqa: E402
 
 
-def clogs(run, at_least=1.0):
-    """(clogs of at least `at_least` s, those of them ended by an exit)."""
-    t, _ = cd.read_egress(run)
-    fired = cd.clog_rule_times(run)
-    ends = sorted([(x, "exit") for x in t] + [(x, "rule") for x in fired])
-    long, broke, last = 0, 0, 0.0
-    for x, kind in ends:
-        if x - last >= at_least:
-            long += 1
-            broke += kind == "exit"
-        last = x
-    return long, broke
-
-
 def main(runs):
     taus = (0.5, 1, 2, 3, 4, 5)
     print("| run | engine | Q [1/s] | arches removed | gaps | clogs >= 1 s | of these broken | "
@@ -47,12 +33,8 @@ def main(runs):
         with open(os.path.join(run, "summary.json")) as f:
             s = json.load(f)
         gaps = list(cd.original_gaps(run))
-        n_long, n_broke = clogs(run)
-        # while grains flow: exit to exit, less than 1 s apart (not the refill after a removal)
-        t, species = cd.read_egress(run)
-        t = sorted(t[species == "original"])
-        short = [b - a for a, b in zip(t, t[1:]) if b - a < 1.0]
-        flowing = len(short) / sum(short) if short else float("nan")
+        n_long, n_broke = cd.long_clogs(run)
+        flowing = cd.flowing_rate(run)
         surv = [sum(g >= tau for g in gaps) / len(gaps) for tau in taus]
         print(f"| {os.path.basename(os.path.normpath(run))} | {s['engine']} | {s['Q']:.3f} | "
               f"{s['arches_removed']} | {len(gaps)} | {n_long} | {n_broke} | "
