@@ -48,6 +48,22 @@ struct StopAt final : ExperimentObserver {
   }
 };
 
+// Runs the configuration of configure() in `dir` and stops it at the first frame after `at`
+// seconds (1.5 s: after the checkpoint at 1 s, so that the files hold more than it); returns
+// its summary.
+nlohmann::json run_stopped_at(const fs::path& dir, double at = 1.5) {
+  Configuration config;
+  configure(config, dir);
+  std::atomic<bool> stop{false};
+  StopAt stopper;
+  stopper.at = at;
+  stopper.flag = &stop;
+  RealizationOptions options;
+  options.stop = &stop;
+  options.frames = &stopper;
+  return run_realization(config, dir, options);
+}
+
 nlohmann::json summary_without_wall(const fs::path& dir) {
   nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
   s.erase("wall_seconds");
@@ -62,16 +78,7 @@ TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
   run_realization(whole_config, base / "whole", {});
   EXPECT_FALSE(fs::exists(base / "whole" / kCheckpointFile)) << "a complete run keeps none";
 
-  Configuration config;
-  configure(config, base / "stopped");
-  std::atomic<bool> stop{false};
-  StopAt stopper;
-  stopper.at = 1.5;  // after the checkpoint at 1 s: the files hold more than it
-  stopper.flag = &stop;
-  RealizationOptions options;
-  options.stop = &stop;
-  options.frames = &stopper;
-  const nlohmann::json cut = run_realization(config, base / "stopped", options);
+  const nlohmann::json cut = run_stopped_at(base / "stopped");
   ASSERT_TRUE(cut["interrupted"].get<bool>());
   ASSERT_TRUE(fs::exists(base / "stopped" / kCheckpointFile));
   ASSERT_LT(slurp(base / "stopped" / "egress.csv").size(),
@@ -204,16 +211,7 @@ TEST(RunResume, RefusesAFolderThatAnotherProcessHolds) {
   const fs::path dir = tmp / "clogsim_run_resume_locked";
   const fs::path lock_file = tmp / "clogsim_run_resume_locked.lock";
   fs::remove_all(dir);
-  Configuration config;
-  configure(config, dir);
-  std::atomic<bool> stop{false};
-  StopAt stopper;
-  stopper.at = 1.5;
-  stopper.flag = &stop;
-  RealizationOptions options;
-  options.stop = &stop;
-  options.frames = &stopper;
-  ASSERT_TRUE(run_realization(config, dir, options)["interrupted"].get<bool>());
+  ASSERT_TRUE(run_stopped_at(dir)["interrupted"].get<bool>());
   const std::string egress = slurp(dir / "egress.csv"), summary = slurp(dir / "summary.json");
 
   const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -239,16 +237,7 @@ TEST(RunResume, RefusesAFolderThatAnotherProcessHolds) {
 TEST(RunResume, ARunNamesTheBuildsThatRanIt) {
   const fs::path dir = fs::temp_directory_path() / "clogsim_run_resume_builds";
   fs::remove_all(dir);
-  Configuration config;
-  configure(config, dir);
-  std::atomic<bool> stop{false};
-  StopAt stopper;
-  stopper.at = 1.5;
-  stopper.flag = &stop;
-  RealizationOptions options;
-  options.stop = &stop;
-  options.frames = &stopper;
-  const nlohmann::json cut = run_realization(config, dir, options);
+  const nlohmann::json cut = run_stopped_at(dir);
   ASSERT_TRUE(cut["interrupted"].get<bool>());
   const std::string id = build_id();
   ASSERT_FALSE(id.empty());
