@@ -10,7 +10,8 @@ clogsim_test(test_arch_angles test_arch_angles.cpp)
 clogsim_test(test_sweep test_sweep.cpp LIBS clogsim_cli)
 clogsim_test(test_clog_survival test_clog_survival.cpp LIBS clogsim_cli)
 clogsim_test(test_arch_finder test_arch_finder.cpp LIBS clogsim_cli)
-target_compile_definitions(test_sweep PRIVATE CLOGSIM_BIN="$<TARGET_FILE:clogsim>" $<$<BOOL:${CLOGSIM_MPI}>:CLOGSIM_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
+target_compile_definitions(test_sweep PRIVATE CLOGSIM_BIN="$<TARGET_FILE:clogsim>"
+                           CLOGSIM_SLURM_SCRIPT="${CMAKE_SOURCE_DIR}/tools/slurm-sweep.sh" $<$<BOOL:${CLOGSIM_MPI}>:CLOGSIM_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
 add_dependencies(test_sweep clogsim)
 clogsim_test(test_trajectory test_trajectory.cpp LIBS clogsim_cli)
 # `clogsim movie` and `clogsim snapshot` (tools/py) on tiny runs: frame count and size (ffprobe),

@@ -97,6 +97,38 @@ int run(const std::vector<std::string>& args, const fs::path& log) {
   return wait_for(spawn(args, log));
 }
 
+// tools/slurm-sweep.sh, the example job array, outside Slurm: its tasks, given the variables
+// Slurm would set, run their shards of one sweep (the merged results are those of one process),
+// and a task id outside 1..N or a run outside an array is refused with the usage (exit 2 / 1).
+TEST(Sweep, TheSlurmArrayScriptRunsOneShardPerTask) {
+  const fs::path dir = scratch("slurm");
+  const fs::path ini = write(dir / "pure.ini", pure_sweep("box2d", 3)), log = dir / "log.txt";
+  ASSERT_EQ(run({"sweep", ini, "--out", dir / "one"}, log), 0) << slurp(log);
+  setenv("CLOGSIM", CLOGSIM_BIN, 1);
+  setenv("SLURM_CPUS_PER_TASK", "1", 1);
+  for (const char* task : {"2", "1"}) {
+    setenv("SLURM_ARRAY_TASK_ID", task, 1);
+    ASSERT_EQ(run({"/bin/bash", CLOGSIM_SLURM_SCRIPT, ini, dir / "array", "2"}, log), 0)
+        << slurp(log);
+  }
+  ASSERT_EQ(run({"sweep", "--merge", dir / "array"}, log), 0) << slurp(log);
+  EXPECT_EQ(deterministic_part(dir / "array" / "results.csv"),
+            deterministic_part(dir / "one" / "results.csv"));
+  setenv("SLURM_ARRAY_TASK_ID", "3", 1);
+  fs::remove(log);
+  EXPECT_EQ(run({"/bin/bash", CLOGSIM_SLURM_SCRIPT, ini, dir / "array", "2"}, log), 2);
+  EXPECT_NE(slurp(log).find("task 3 of N = 2: the array ids must run from 1 to N"),
+            std::string::npos)
+      << slurp(log);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  fs::remove(log);
+  EXPECT_NE(run({"/bin/bash", CLOGSIM_SLURM_SCRIPT, ini, dir / "array", "2"}, log), 0);
+  EXPECT_NE(slurp(log).find("not a job array task"), std::string::npos) << slurp(log);
+  unsetenv("CLOGSIM");
+  unsetenv("SLURM_CPUS_PER_TASK");
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 TEST(Sweep, SameResultsWithOneOrTwoJobsAndWithThreeShardsMerged) {
   const fs::path dir = scratch("jobs");
   const fs::path ini = write(dir / "tiny.ini", kTiny), log = dir / "log.txt";
