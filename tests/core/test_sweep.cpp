@@ -104,6 +104,11 @@ TEST(Sweep, TheSlurmArrayScriptRunsOneShardPerTask) {
   const fs::path dir = scratch("slurm");
   const fs::path ini = write(dir / "pure.ini", pure_sweep("box2d", 3)), log = dir / "log.txt";
   ASSERT_EQ(run({"sweep", ini, "--out", dir / "one"}, log), 0) << slurp(log);
+  struct Unset {  // the variables, also when an ASSERT below ends the test early
+    ~Unset() {
+      for (const char* v : {"CLOGSIM", "SLURM_CPUS_PER_TASK", "SLURM_ARRAY_TASK_ID"}) unsetenv(v);
+    }
+  } unset;
   setenv("CLOGSIM", CLOGSIM_BIN, 1);
   setenv("SLURM_CPUS_PER_TASK", "1", 1);
   for (const char* task : {"2", "1"}) {
@@ -124,8 +129,6 @@ TEST(Sweep, TheSlurmArrayScriptRunsOneShardPerTask) {
   fs::remove(log);
   EXPECT_NE(run({"/bin/bash", CLOGSIM_SLURM_SCRIPT, ini, dir / "array", "2"}, log), 0);
   EXPECT_NE(slurp(log).find("not a job array task"), std::string::npos) << slurp(log);
-  unsetenv("CLOGSIM");
-  unsetenv("SLURM_CPUS_PER_TASK");
   if (!HasFailure()) fs::remove_all(dir);
 }
 

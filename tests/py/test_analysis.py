@@ -209,6 +209,11 @@ class SurvivalTest(unittest.TestCase):
             self.assertAlmostEqual(cd.flowing_rate(folder), 3 / 0.65, places=12)
             write_run(d, "edmd", 0.4, 0.4, 0, 1, 1, 0, 0, exits=[(2.0, "original")])
             self.assertTrue(math.isnan(cd.flowing_rate(folder)))
+            # 2.3 - 1.3 is 0.9999999999999998 in doubles: a 1 s clog, as the gaps have it
+            write_run(d, "edmd", 0.4, 0.4, 0, 1, 1, 0, 0,
+                      exits=[(0.9, "original"), (1.3, "original"), (2.3, "original")])
+            self.assertEqual(cd.long_clogs(folder), (1, 1))  # 1.3-2.3 (the run ends at 2.3)
+            self.assertAlmostEqual(cd.flowing_rate(folder), 1 / 0.4, places=9)
 
     def test_a_run_whose_egress_stops_short_has_no_gaps(self):
         # pure-tc1e-8 realization 1 of the old edmd-sweep: egress.csv ends at 99 s, its summary

@@ -123,9 +123,13 @@ class Run:
         fired (original_gaps; numpy array); none if egress.csv is missing or holds fewer exits
         than results.csv counts (the clog rule would be read as firing every 5 s after its end)."""
         if self._gaps is None:
-            whole = self.folder and not any(w.startswith("egress.csv") for w in self.lacking())
-            self._gaps = original_gaps(self.folder) if whole else _empty()
+            self._gaps = original_gaps(self.folder) if self.has_exits() else _empty()
         return self._gaps
+
+    def has_exits(self) -> bool:
+        """Whether its folder holds every exit results.csv counts (egress.csv there, not cut
+        short): what the gaps, long_clogs and flowing_rate of the run need."""
+        return bool(self.folder) and not any(w.startswith("egress.csv") for w in self.lacking())
 
     def egress_rows(self) -> int | None:
         """The exits that egress.csv holds (None without it)."""
@@ -297,13 +301,15 @@ def original_gaps(folder: str):
 def long_clogs(folder: str, at_least: float = 1.0):
     """(clogs of at least `at_least` s, how many of them an exit ended) in one run. A clog is an
     interval of the clog clock: between consecutive instants among the exits (either species) and
-    the firings of the clog rule (clog_rule_times). One an exit ended broke by itself, under the
-    kicks; the others were ended by the rule (the arch removed) or by the end of the run."""
+    the firings of the clog rule (clog_rule_times), its length rounded to 1 ns as the gaps are.
+    One an exit ended broke by itself, under the kicks; the others were ended by the rule (the
+    arch removed). The stretch after the last of those instants, cut by the end of the run, is
+    not counted."""
     t, _ = read_egress(folder)
     ends = sorted([(x, "exit") for x in t] + [(x, "rule") for x in clog_rule_times(folder)])
     long, broke, last = 0, 0, 0.0
     for x, kind in ends:
-        if x - last >= at_least:
+        if round(x - last, 9) >= at_least:
             long += 1
             broke += kind == "exit"
         last = x
@@ -312,10 +318,11 @@ def long_clogs(folder: str, at_least: float = 1.0):
 
 def flowing_rate(folder: str) -> float:
     """Exits of original disks per second while grains flow: over the exit-to-exit intervals
-    shorter than 1 s (which leaves out clogs and the refill after a removal); nan without any."""
+    shorter than 1 s, rounded to 1 ns as the gaps are (which leaves out clogs and the refill
+    after a removal); nan without any."""
     t, species = read_egress(folder)
     t = sorted(t[species == "original"])
-    short = [b - a for a, b in zip(t, t[1:]) if b - a < 1.0]
+    short = [b - a for a, b in zip(t, t[1:]) if round(b - a, 9) < 1.0]
     return len(short) / sum(short) if short and sum(short) > 0 else math.nan
 
 

@@ -101,17 +101,26 @@ def rest_row(name, ref, other):
 def how_row(name, ref, other):
     from scipy import stats
     common, a, b = pairs(ref, other)
-    if not common:
-        return f"| {name} | 0 | - | - | - | - |"
-    fa, fb = [cd.flowing_rate(x.folder) for x in a], [cd.flowing_rate(y.folder) for y in b]
-    ca = [cd.long_clogs(x.folder) for x in a]
-    cb = [cd.long_clogs(y.folder) for y in b]
+    # the pairs in which both runs hold all their exits (as for the gaps of rest_row); a pair
+    # without a flowing interval on either side is left out of the flow rates
+    both = [(x, y) for x, y in zip(a, b) if x.has_exits() and y.has_exits()]
+    if not both:
+        return f"| {name} | 0 of {len(common)} | - | - | - | - |"
+    rates = [(cd.flowing_rate(x.folder), cd.flowing_rate(y.folder)) for x, y in both]
+    rates = [(u, v) for u, v in rates if not (math.isnan(u) or math.isnan(v))]
+    fa, fb = [u for u, _ in rates], [v for _, v in rates]
+    ca = [cd.long_clogs(x.folder) for x, _ in both]
+    cb = [cd.long_clogs(y.folder) for _, y in both]
     la, ba = sum(n for n, _ in ca), sum(k for _, k in ca)
     lb, bb = sum(n for n, _ in cb), sum(k for _, k in cb)
+
+    def share(broke, long):
+        return f"{broke} of {long} ({100 * broke / long:.0f} %)" if long else "0 of 0"
     fisher = stats.fisher_exact([[ba, la - ba], [bb, lb - bb]]).pvalue if la and lb else math.nan
-    return (f"| {name} | {len(common)} | {st.median(fa):.2f} / {st.median(fb):.2f} | "
-            f"{crosscheck.signed_rank(fa, fb).pvalue:.3g} | {ba} of {la} ({100 * ba / la:.0f} %) "
-            f"/ {bb} of {lb} ({100 * bb / lb:.0f} %) | {fisher:.3g} |")
+    flow = (f"{st.median(fa):.2f} / {st.median(fb):.2f} | "
+            f"{crosscheck.signed_rank(fa, fb).pvalue:.3g}" if rates else "- | -")
+    return (f"| {name} | {len(both)} of {len(common)} | {flow} | {share(ba, la)} / "
+            f"{share(bb, lb)} | {fisher:.3g} |")
 
 
 def main():
