@@ -40,7 +40,6 @@ disk (over its weight) by the second and the third problem.
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
