@@ -106,8 +106,10 @@ TEST(ExperimentResume, TopReinjectionWaitsOutsideAndContinuesBitForBit) {
   ExperimentSettings s = small_silo();
   s.reinjection = "top";
   s.silo.width = 0.6;  // a narrow top: two or three disks side by side
+  // A seed whose 3 s see an arch removed (expect_resumed_runs_match checks it).
+  const std::uint64_t seed = 5;
   ExperimentResult full;
-  expect_resumed_runs_match(s, false, &full);
+  expect_resumed_runs_match(s, false, &full, seed);
   EXPECT_GT(full.max_waiting, 0) << "no disk had to wait: the queue was not exercised";
 
   struct Outside final : ExperimentObserver {
@@ -123,7 +125,7 @@ TEST(ExperimentResume, TopReinjectionWaitsOutsideAndContinuesBitForBit) {
       ++checks;
     }
   } outside;
-  Experiment ex(s, 11);
+  Experiment ex(s, seed);
   EdmdEngine engine(ex.scene(), EdmdSettings{});
   outside.engine = &engine;
   outside.n = s.n_disks;

@@ -92,13 +92,12 @@ TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
   auto rewrite = [&](auto change) {
     test_support::write_checkpoint_with_settings(cp_file, cp_bytes, change);
   };
-  rewrite([](nlohmann::json& s) { s["edmd"]["tc"] = 1e-6; });
+  rewrite([](nlohmann::json& s) { s["edmd"]["tc"] = 3e-5; });  // not the default
   try {
     run_command({"--resume", (base / "stopped").string(), "--quiet"});
-    ADD_FAILURE() << "a checkpoint with edmd.tc = 1e-6 was resumed";
+    ADD_FAILURE() << "a checkpoint with edmd.tc = 3e-5 was resumed";
   } catch (const CheckpointMismatch& e) {
-    EXPECT_NE(std::string(e.what()).find("edmd.tc = 1e-06 in the checkpoint, 1e-07 in "),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("edmd.tc = 3e-05 in the checkpoint, "), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(slurp(base / "stopped" / "egress.csv"), egress_cut);
@@ -148,7 +147,7 @@ TEST(RunResume, RefusesWhatItCannotContinue) {
             std::string::npos);
   EXPECT_NE(refusal({"--resume", dir.string(), "--seed", "3", "-q"}).find("drop --seed"),
             std::string::npos);
-  EXPECT_NE(refusal({"--resume", dir.string(), "--set", "edmd.tc=1e-6", "-q"}).find("drop --set"),
+  EXPECT_NE(refusal({"--resume", dir.string(), "--set", "edmd.tc=3e-5", "-q"}).find("drop --set"),
             std::string::npos);
   std::ofstream(dir / kCheckpointFile) << "not cbor";
   EXPECT_NE(refusal({"--resume", dir.string(), "-q"}).find("is damaged"), std::string::npos);

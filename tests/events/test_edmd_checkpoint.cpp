@@ -104,7 +104,7 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   const nlohmann::json state = eng.save_state();
 
   EdmdSettings other = set;
-  other.tc = 1e-6;
+  other.tc = 3 * set.tc;
   EXPECT_NE(refusal(s, other, state).find("other engine settings"), std::string::npos);
   // A state saved before a setting existed is read with that setting at its default, and only so.
   nlohmann::json before_setting = state;
