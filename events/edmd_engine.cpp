@@ -66,9 +66,11 @@
 //    (e = 1, friction kept) if either collided less than tc ago. It stops the finite-time collapse
 //    of awake clusters (simultaneous multi-contact impacts). Not against immovable bodies: there
 //    collapse needs gravity (handled by the lift and sleeping), and a rattler caged by sleepers
-//    would bounce elastically forever (measured: it did). 1e-7 s is the default; longer times
-//    make most of a dense pile's collisions elastic (they are ~1e-6 s apart) and cost fewer
-//    events, 0.4 of the default's from 1e-6 s to 1e-4 s (validation/gas/README.md, TC table);
+//    would bounce elastically forever (measured: it did). 1e-6 s is the default (1e-7 s until
+//    2026-12-24): times from 1e-6 s to 1e-4 s make most of a dense pile's collisions elastic
+//    and cost 0.4 of 1e-7 s's events (validation/gas/README.md, TC table), and 1e-7, 1e-6 and
+//    1e-5 s gave clog statistics that 8 paired realizations cannot tell apart
+//    (validation/paper/edmd-sweep-v2/README.md, "The TC time");
 //    tc = 0 locks the deposit's first landing into a cycle (a disk in the pocket of two awake disks
 //    hitting them alternately at one instant: 3.8e10 events per simulated second).
 //    edmd.tc_speed (default 0: off) restricts it to collisions whose normal approach speed is

@@ -98,10 +98,12 @@ struct EdmdSettings {
   /// comes apart with 2e-3 s or more, and moves 0.07 mm in 1 s with 1e-3 s.
   double pile_check_wait = 3e-3;
 
-  /// [s] TC model (Luding & McNamara 1998): a collision is elastic (e = 1) if either disk collided
-  /// less than tc ago. 0 turns it off. Keep it well below the time between collisions in a kicked
-  /// packing (gap / speed ~ 1e-9 m / 1e-3 m/s), or the packing cannot cool.
-  double tc = 1e-7;
+  /// [s] TC model (Luding & McNamara 1998): a collision between two awake disks is elastic
+  /// (e = 1) if either disk collided less than tc ago. 0 turns it off. The default, 1e-6 s, costs
+  /// about half the events of 1e-7 s; 1e-7, 1e-6 and 1e-5 s gave clog statistics that 8 paired
+  /// pure-system realizations each cannot tell apart (validation/paper/edmd-sweep-v2/README.md,
+  /// "The TC time"). Collisions with walls, corners and sleepers are never made elastic.
+  double tc = 1e-6;
 
   /// [m/s] The TC model applies only to collisions whose normal approach speed is below this
   /// (an elastic speed threshold combined with tc, as in DynamO): the finite-time collapse of a

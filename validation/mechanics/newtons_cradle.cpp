@@ -14,7 +14,9 @@
 // not caught up again, as here (e = 0.5, N = 5); at small e the row collapses instead (e = 0.1:
 // thousands of collisions in one instant, which EDMD's crash barrier ends by a plastic merge).
 //
-// Inelastic with EDMD's defaults (the TC model, edmd.tc = 1e-7 s): a collision of a disk that
+// Inelastic with the TC model, EDMD's default remedy (here edmd.tc = 1e-7 s; in a touching row,
+// whose collisions are all at one instant, any tc > 0 gives the same: checked with 1e-7 and
+// 1e-3 s): a collision of a disk that
 // collided less than tc ago is elastic, so only the first impact has restitution e and the rest
 // of the row is an elastic cradle: the last disk leaves with (1 + e) / 2 v0, the first one's
 // (1 - e) / 2 v0 is handed along to disk N - 2, the others stop; 2 N - 3 collisions, kinetic
