@@ -70,7 +70,7 @@
 //    2026-12-24): times from 1e-6 s to 1e-4 s make most of a dense pile's collisions elastic
 //    and cost 0.4 of 1e-7 s's events (validation/gas/README.md, TC table), and 1e-7, 1e-6 and
 //    1e-5 s gave clog statistics that 8 paired realizations cannot tell apart
-//    (validation/paper/edmd-sweep-v2/README.md, "The TC time");
+//    (validation/paper/edmd-sweep-v2/README.md, "The TC time x 10" and "x 100");
 //    tc = 0 locks the deposit's first landing into a cycle (a disk in the pocket of two awake disks
 //    hitting them alternately at one instant: 3.8e10 events per simulated second).
 //    edmd.tc_speed (default 0: off) restricts it to collisions whose normal approach speed is

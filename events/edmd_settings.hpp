@@ -102,7 +102,10 @@ struct EdmdSettings {
   /// (e = 1) if either disk collided less than tc ago. 0 turns it off. The default, 1e-6 s, costs
   /// about half the events of 1e-7 s; 1e-7, 1e-6 and 1e-5 s gave clog statistics that 8 paired
   /// pure-system realizations each cannot tell apart (validation/paper/edmd-sweep-v2/README.md,
-  /// "The TC time"). Collisions with walls, corners and sleepers are never made elastic.
+  /// "The TC time x 10" and "x 100"). Collisions with walls, corners and sleepers are never made
+  /// elastic. (This note used to ask for tc well below the ~1e-6 s between collisions in a kicked
+  /// packing, lest the packing not cool: at 1e-6 and 1e-5 s the piles clog, and the kicks break
+  /// their clogs, as at 1e-7 s.)
   double tc = 1e-6;
 
   /// [m/s] The TC model applies only to collisions whose normal approach speed is below this
