@@ -106,7 +106,8 @@ TEST(ExperimentResume, TopReinjectionWaitsOutsideAndContinuesBitForBit) {
   ExperimentSettings s = small_silo();
   s.reinjection = "top";
   s.silo.width = 0.6;  // a narrow top: two or three disks side by side
-  // A seed whose 3 s see an arch removed (expect_resumed_runs_match checks it).
+  // A seed whose 3 s see a clog removal at the default tc (expect_resumed_runs_match checks
+  // arches_removed + arches_not_found > 0; seed 11 has none at tc = 1e-6 s).
   const std::uint64_t seed = 5;
   ExperimentResult full;
   expect_resumed_runs_match(s, false, &full, seed);

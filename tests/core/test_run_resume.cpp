@@ -19,6 +19,7 @@
 
 #include "core/build_id.hpp"
 #include "core/settings.hpp"
+#include "events/edmd_settings.hpp"
 #include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "tools/realization.hpp"
@@ -97,8 +98,9 @@ TEST(RunResume, StoppedRunContinuesToTheSameFiles) {
     run_command({"--resume", (base / "stopped").string(), "--quiet"});
     ADD_FAILURE() << "a checkpoint with edmd.tc = 3e-5 was resumed";
   } catch (const CheckpointMismatch& e) {
-    EXPECT_NE(std::string(e.what()).find("edmd.tc = 3e-05 in the checkpoint, "), std::string::npos)
-        << e.what();
+    const std::string values = "edmd.tc = 3e-05 in the checkpoint, " +
+                               nlohmann::json(EdmdSettings{}.tc).dump() + " in the configuration";
+    EXPECT_NE(std::string(e.what()).find(values), std::string::npos) << e.what();
   }
   EXPECT_EQ(slurp(base / "stopped" / "egress.csv"), egress_cut);
   // So is one whose engine state has another version (a sweep would have redone the run).
