@@ -4,8 +4,7 @@
 Usage (from this folder, when a session stops its sweeps):
     python3 update_state.py "the session of 2026-12-21" [--clogsim ../../../build/clogsim]
 
-For each sweep folder that exists (pure, mixed, small-r, pure-wedge, pure-tc1e-6, pure-tc1e-5,
-pure-tc1e-8, mixed-tc1e-6, pure-sleep1e-2) it runs
+For each sweep folder of SWEEPS (below) that exists it runs
 `clogsim sweep --status DIR`, drops the rows of realizations not started, and puts the tables
 between "## State" and "## Which session ran what". Nothing else in the README changes.
 """
