@@ -184,6 +184,8 @@ int clog_survival_command(const std::vector<std::string>& args) {
   if (vm.count("engine")) config.registry.set("run.engine", vm["engine"].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
   config.validate();
+  if (const std::string w = sleep_outruns_kicks_warning(config); !w.empty())
+    std::cerr << "clogsim clog-survival: warning: " << w << "\n";
   // The run's walls held its arch from run_skin beyond their segments: on walls of another skin
   // the arch's end disks stand off them (or in them), and the trial is not of the same clog.
   if (const double trial_skin = wall_skin_of(config); trial_skin != run_skin)

@@ -1,5 +1,6 @@
 #include "tools/configuration.hpp"
 
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -95,6 +96,22 @@ nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::strin
   for (const char* engine : {"box2d", "edmd"})
     if (!used.count(engine)) j.erase(engine);
   return j;
+}
+
+std::string sleep_outruns_kicks_warning(const Configuration& config) {
+  const ExperimentSettings& e = config.experiment;
+  if (config.run.engine != "edmd" || config.edmd.sleep_speed <= 0.0) return "";
+  const double original_mass = e.areal_density * M_PI * e.original_radius * e.original_radius;
+  const double largest = (e.global_kick ? 2.0 : 1.0) * e.kick_max_impulse / original_mass;
+  if (config.edmd.sleep_speed < largest) return "";
+  std::ostringstream os;
+  os << "edmd.sleep_speed = " << config.edmd.sleep_speed
+     << " m/s is not below the largest velocity change a kick gives an original disk, " << largest
+     << " m/s (experiment.kick_max_impulse / its mass"
+     << (e.global_kick ? ", twice with the global kick" : "")
+     << "): a kicked original disk falls asleep again at its first supported collision, so the "
+        "kicks cannot break a clog of original disks";
+  return os.str();
 }
 
 double wall_skin_of(const Configuration& config) {

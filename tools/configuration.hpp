@@ -57,6 +57,13 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
 /// make it look like another sweep, nor its checkpoints like another run's.
 nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::string>& used);
 
+/// "" or a warning that the event-driven engine's sleeping outruns the kicks: when
+/// edmd.sleep_speed is not below the largest velocity change the kicks (individual plus global)
+/// can give an original disk, a kicked original disk falls asleep again at its first supported
+/// collision, and the kicks cannot break a clog of original disks (at sleep_speed x 10 the whole
+/// pile froze for 100 s, validation/paper/edmd-sweep-v2/README.md). Only for edmd runs.
+std::string sleep_outruns_kicks_warning(const Configuration& config);
+
 /// How far beyond their segments the configured engine's walls act [m], as its Engine::wall_skin()
 /// would say, without building one: Box2D's box2d.edge_radius, 0 for the event-driven engine.
 double wall_skin_of(const Configuration& config);

@@ -122,6 +122,8 @@ int run_command(const std::vector<std::string>& args) {
     if (vm.count(flag)) config.registry.set(key, vm[flag].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
   config.validate();
+  if (const std::string w = sleep_outruns_kicks_warning(config); !w.empty())
+    std::fprintf(stderr, "clogsim run: warning: %s\n", w.c_str());
   for (const auto& s : other_engine_assignments(sets, config.run.engine))
     std::fprintf(stderr,
                  "clogsim run: warning: --set %s has no effect: this run uses the %s engine\n",

@@ -216,6 +216,9 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
               throw SettingsError("sweep point " + engine + ", r = " + shortest(item.r) +
                                   ", chi = " + shortest(chi) + ": " + e.what());
             }
+            if (const std::string w = sleep_outruns_kicks_warning(c); !w.empty())
+              plan->warnings_.push_back("sweep point " + engine + ", r = " + shortest(item.r) +
+                                        ", chi = " + shortest(chi) + ": " + w);
           }
           plan->items_.push_back(std::move(item));
         }
@@ -478,6 +481,8 @@ namespace {
 int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_k, int shard_n,
                 double log_every) {
   claim_sweep_dir(plan, dir);
+  for (const auto& w : plan.warnings())
+    std::fprintf(stderr, "clogsim sweep: warning: %s\n", w.c_str());
   std::size_t slice = 0;
   const auto todo = pending_items(plan, dir, shard_k, shard_n, &slice);
   SweepSignals signals;

@@ -74,6 +74,9 @@ class SweepPlan {
   /// The configuration of one realization, writing into `run_dir`.
   void configure(const SweepItem& item, Configuration& config,
                  const std::filesystem::path& run_dir) const;
+  /// Warnings about settings that are allowed but defeat the experiment, one per sweep point
+  /// (sleep_outruns_kicks_warning); the commands that run the sweep print them.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   SweepPlan() = default;
@@ -81,6 +84,7 @@ class SweepPlan {
   SweepSettings sweep_;
   std::vector<std::pair<std::string, std::string>> assignments_;  // every non-sweep setting
   std::vector<SweepItem> items_;
+  std::vector<std::string> warnings_;
 };
 
 /// The state of one realization's run folder.

@@ -50,6 +50,8 @@ int sweep_mpi(const fs::path& config, const fs::path& dir, int shard_k, int shar
     plan = SweepPlan::load(config);
     if (rank == 0) {
       claim_sweep_dir(*plan, dir);
+      for (const auto& w : plan->warnings())
+        std::fprintf(stderr, "clogsim sweep: warning: %s\n", w.c_str());
       todo = pending_items(*plan, dir, shard_k, shard_n, &slice);
     }
   } catch (const SettingsError& e) {

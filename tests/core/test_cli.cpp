@@ -273,6 +273,29 @@ TEST(BadInput, SettingsOfTheOtherEngineAreFound) {
   EXPECT_TRUE(other_engine_assignments({"run.seed=3"}, "edmd").empty());
 }
 
+// Sleeping that outruns the kicks is allowed (it is a sensitivity test) but warned about: at
+// edmd.sleep_speed = 1e-2 m/s, above the 2 x 5e-5 N s / 0.01327 kg = 7.53e-3 m/s that the
+// individual and global kicks can give an original disk, the pure pile froze for 100 s.
+TEST(Warnings, SleepingThatOutrunsTheKicks) {
+  auto warning = [](const std::vector<std::string>& sets) {
+    Configuration c;
+    for (const auto& s : sets) c.registry.set_assignment(s);
+    return sleep_outruns_kicks_warning(c);
+  };
+  EXPECT_EQ(warning({}), "");  // the default, 1e-3 m/s
+  EXPECT_EQ(warning({"edmd.sleep_speed=7.5e-3"}), "");
+  const std::string w = warning({"edmd.sleep_speed=7.6e-3"});
+  EXPECT_NE(w.find("edmd.sleep_speed = 0.0076 m/s"), std::string::npos) << w;
+  EXPECT_NE(w.find("0.00753"), std::string::npos) << w;
+  // Without the global kick the largest change is half; without sleeping or on Box2D, none.
+  EXPECT_NE(warning({"edmd.sleep_speed=4e-3", "experiment.global_kick=false"}), "");
+  EXPECT_EQ(warning({"edmd.sleep_speed=3.7e-3", "experiment.global_kick=false"}), "");
+  EXPECT_EQ(warning({"edmd.sleep_speed=1e-2", "run.engine=box2d"}), "");
+  EXPECT_EQ(warning({"edmd.sleep_speed=0"}), "");
+  // Heavier disks get less from the same impulse.
+  EXPECT_NE(warning({"experiment.areal_density=10"}), "");
+}
+
 // The integrity checks run at every whole simulated second and at every clog; the last stretch
 // of a run, and all of one shorter than a second, was not checked. A lift of 1000 m/s (allowed
 // with sleeping off) throws the disks kilometres above the silo within the first 0.5 s.
