@@ -100,7 +100,10 @@ nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::strin
 
 std::string sleep_outruns_kicks_warning(const Configuration& config) {
   const ExperimentSettings& e = config.experiment;
-  if (config.run.engine != "edmd" || config.edmd.sleep_speed <= 0.0) return "";
+  // (no warning where the engine does not sleep, without gravity, or where there are no kicks)
+  if (config.run.engine != "edmd" || config.edmd.sleep_speed <= 0.0 || e.gravity <= 0.0 ||
+      e.kick_max_impulse <= 0.0)
+    return "";
   const double original_mass = e.areal_density * M_PI * e.original_radius * e.original_radius;
   const double largest = (e.global_kick ? 2.0 : 1.0) * e.kick_max_impulse / original_mass;
   if (config.edmd.sleep_speed < largest) return "";
@@ -109,8 +112,8 @@ std::string sleep_outruns_kicks_warning(const Configuration& config) {
      << " m/s is not below the largest velocity change a kick gives an original disk, " << largest
      << " m/s (experiment.kick_max_impulse / its mass"
      << (e.global_kick ? ", twice with the global kick" : "")
-     << "): a kicked original disk falls asleep again at its first supported collision, so the "
-        "kicks cannot break a clog of original disks";
+     << "): a kicked original disk can fall asleep again at its first supported collision, so "
+        "the kicks can hardly break a clog of original disks";
   return os.str();
 }
 

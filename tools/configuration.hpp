@@ -59,9 +59,11 @@ nlohmann::json without_other_engines(nlohmann::json j, const std::set<std::strin
 
 /// "" or a warning that the event-driven engine's sleeping outruns the kicks: when
 /// edmd.sleep_speed is not below the largest velocity change the kicks (individual plus global)
-/// can give an original disk, a kicked original disk falls asleep again at its first supported
-/// collision, and the kicks cannot break a clog of original disks (at sleep_speed x 10 the whole
-/// pile froze for 100 s, validation/paper/edmd-sweep-v2/README.md). Only for edmd runs.
+/// can give an original disk, a kicked original disk can fall asleep again at its first supported
+/// collision, and the kicks can hardly break a clog of original disks (at sleep_speed x 10 the
+/// whole pure-system pile froze for 100 s, validation/paper/edmd-sweep-v2/README.md). Only for
+/// edmd runs that sleep (sleep_speed > 0, gravity > 0) and are kicked (kick_max_impulse > 0).
+/// The smaller added disks get more from the same impulse, so in a mixture they may still move.
 std::string sleep_outruns_kicks_warning(const Configuration& config);
 
 /// How far beyond their segments the configured engine's walls act [m], as its Engine::wall_skin()

@@ -216,9 +216,11 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
               throw SettingsError("sweep point " + engine + ", r = " + shortest(item.r) +
                                   ", chi = " + shortest(chi) + ": " + e.what());
             }
-            if (const std::string w = sleep_outruns_kicks_warning(c); !w.empty())
-              plan->warnings_.push_back("sweep point " + engine + ", r = " + shortest(item.r) +
-                                        ", chi = " + shortest(chi) + ": " + w);
+            // (its text depends on none of r, chi: said once, not once per sweep point)
+            const std::string w = sleep_outruns_kicks_warning(c);
+            if (!w.empty() && std::find(plan->warnings_.begin(), plan->warnings_.end(), w) ==
+                                  plan->warnings_.end())
+              plan->warnings_.push_back(w);
           }
           plan->items_.push_back(std::move(item));
         }

@@ -74,8 +74,9 @@ class SweepPlan {
   /// The configuration of one realization, writing into `run_dir`.
   void configure(const SweepItem& item, Configuration& config,
                  const std::filesystem::path& run_dir) const;
-  /// Warnings about settings that are allowed but defeat the experiment, one per sweep point
-  /// (sleep_outruns_kicks_warning); the commands that run the sweep print them.
+  /// Warnings about settings that are allowed but defeat the experiment
+  /// (sleep_outruns_kicks_warning), each distinct text once; the commands that run the sweep
+  /// print them.
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:

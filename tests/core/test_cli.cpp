@@ -291,7 +291,11 @@ TEST(Warnings, SleepingThatOutrunsTheKicks) {
   EXPECT_NE(warning({"edmd.sleep_speed=4e-3", "experiment.global_kick=false"}), "");
   EXPECT_EQ(warning({"edmd.sleep_speed=3.7e-3", "experiment.global_kick=false"}), "");
   EXPECT_EQ(warning({"edmd.sleep_speed=1e-2", "run.engine=box2d"}), "");
-  EXPECT_EQ(warning({"edmd.sleep_speed=0"}), "");
+  // No sleeping (sleep_speed 0; no weight to support without gravity) or no kicks: no warning.
+  EXPECT_EQ(warning({"edmd.sleep_speed=0", "experiment.kick_max_impulse=1e-9"}), "");
+  EXPECT_NE(warning({"edmd.sleep_speed=1e-3", "experiment.kick_max_impulse=1e-9"}), "");
+  EXPECT_EQ(warning({"edmd.sleep_speed=1e-2", "experiment.gravity=0"}), "");
+  EXPECT_EQ(warning({"experiment.kick_max_impulse=0"}), "");
   // Heavier disks get less from the same impulse.
   EXPECT_NE(warning({"experiment.areal_density=10"}), "");
 }

@@ -305,6 +305,23 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
 
 // The event-driven engine runs in sweeps too (a guard once refused it), with the same seeds as
 // Box2D's realizations: realization i of both engines is one paired realization.
+// A sleeping speed that outruns the kicks is allowed but warned of, once for the whole sweep:
+// the warning does not depend on r or chi (sleep_outruns_kicks_warning), so four points say it
+// once; Box2D points and the default sleeping speed say nothing.
+TEST(Sweep, WarnsOnceOfSleepingThatOutrunsTheKicks) {
+  const fs::path dir = scratch("sleep_warning");
+  auto plan_of = [&](const std::string& name, const std::string& edmd_section) {
+    return SweepPlan::load(write(
+        dir / name, edmd_section + "[sweep]\nengines = edmd, box2d\nsize_ratios = 0.4, 0.6\n"
+                                   "mixing_ratios = 0, 0.4\nrealizations = 1\nbase_seed = 1\n"));
+  };
+  const auto fast = plan_of("fast.ini", "[edmd]\nsleep_speed = 1e-2\n");
+  ASSERT_EQ(fast->warnings().size(), 1u);
+  EXPECT_NE(fast->warnings()[0].find("edmd.sleep_speed = 0.01 m/s"), std::string::npos)
+      << fast->warnings()[0];
+  EXPECT_TRUE(plan_of("default.ini", "")->warnings().empty());
+}
+
 TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
   const fs::path dir = scratch("edmd");
   const fs::path ini = write(dir / "tiny.ini", pure_sweep("box2d, edmd", 2));
