@@ -1,8 +1,8 @@
-// The paper's vibration (README, "The experiment (core/)"): every kick_period, each disk receives an impulse of
-// uniform random direction and magnitude uniform in [0, kick_max_impulse], plus (global_kick) one
-// more impulse drawn from the same distribution and given identically to every disk, or, with
-// global_kick_velocity, scaled by each disk's mass over an original disk's so that every disk gets
-// the velocity change it gives an original disk (a shake of the whole silo).
+// The paper's vibration (README, "The experiment (core/)"): every kick_period, each disk receives
+// an impulse of uniform random direction and magnitude uniform in [0, kick_max_impulse], plus
+// (global_kick) one more impulse drawn from the same distribution and given identically to every
+// disk, or, with global_kick_velocity, scaled by each disk's mass over an original disk's so that
+// every disk gets the velocity change it gives an original disk (a shake of the whole silo).
 #pragma once
 
 #include <cstdint>
