@@ -303,8 +303,6 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
   fs::remove_all(scratch("bad"));
 }
 
-// The event-driven engine runs in sweeps too (a guard once refused it), with the same seeds as
-// Box2D's realizations: realization i of both engines is one paired realization.
 // A sleeping speed that outruns the kicks is allowed but warned of, once for the whole sweep:
 // the warning does not depend on r or chi (sleep_outruns_kicks_warning), so four points say it
 // once; Box2D points and the default sleeping speed say nothing.
@@ -322,6 +320,8 @@ TEST(Sweep, WarnsOnceOfSleepingThatOutrunsTheKicks) {
   EXPECT_TRUE(plan_of("default.ini", "")->warnings().empty());
 }
 
+// The event-driven engine runs in sweeps too (a guard once refused it), with the same seeds as
+// Box2D's realizations: realization i of both engines is one paired realization.
 TEST(Sweep, RunsTheEventDrivenEngineWithTheSameSeedsAsBox2d) {
   const fs::path dir = scratch("edmd");
   const fs::path ini = write(dir / "tiny.ini", pure_sweep("box2d, edmd", 2));
