@@ -19,7 +19,7 @@ DiskSet make_disks(const ExperimentSettings& s) {
   for (int i = 0; i < s.n_disks; ++i) {
     const bool original = i < n_o;
     const double r = original ? s.original_radius : s.added_radius();
-    const double m = s.areal_density * M_PI * r * r;
+    const double m = s.mass_of(r);
     d.properties.push_back({r, m, 0.5 * m * r * r});
     d.species.push_back(original ? Species::kOriginal : Species::kAdded);
   }

@@ -113,8 +113,8 @@ void ExperimentSettings::validate() const {
   // A kick gives the lightest disk at most kick_max_impulse / m_min, and as much again from the
   // global kick (the same impulse, or the velocity change of an original disk): below light's
   // speed, as every speed of a scene (validate_scene).
-  const double m_min = areal_density * M_PI * smallest * smallest;
-  const double m_original = areal_density * M_PI * original_radius * original_radius;
+  const double m_min = mass_of(smallest);
+  const double m_original = mass_of(original_radius);
   const double kick_speed =
       kick_max_impulse / m_min +
       (global_kick ? kick_max_impulse / (global_kick_velocity ? m_original : m_min) : 0.0);

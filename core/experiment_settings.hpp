@@ -5,6 +5,7 @@
 // wider than the silo, disks that cannot fit).
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "core/engine.hpp"
@@ -63,6 +64,8 @@ struct ExperimentSettings {
   int n_added() const;
   int n_original() const { return n_disks - n_added(); }
   double added_radius() const { return size_ratio * original_radius; }
+  /// [kg] the mass of a disk of this radius: areal_density pi radius^2 (in that order of products)
+  double mass_of(double radius) const { return areal_density * M_PI * radius * radius; }
   /// The radius of the smallest disk in the silo (the added one's if there are any).
   double smallest_radius() const { return mixing_ratio > 0.0 ? added_radius() : original_radius; }
 };

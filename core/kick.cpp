@@ -20,7 +20,7 @@ std::vector<Vec2> kick_impulses(const ExperimentSettings& s,
   // The global kick is drawn after the individual ones, so switching it off leaves them alone.
   const Vec2 global = draw();
   if (!s.global_kick) return impulses;
-  const double original_mass = s.areal_density * M_PI * s.original_radius * s.original_radius;
+  const double original_mass = s.mass_of(s.original_radius);
   for (std::size_t i = 0; i < impulses.size(); ++i)
     impulses[i] += s.global_kick_velocity ? (disks[i].mass / original_mass) * global : global;
   return impulses;

@@ -1,6 +1,5 @@
 #include "tools/configuration.hpp"
 
-#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -104,7 +103,7 @@ std::string sleep_outruns_kicks_warning(const Configuration& config) {
   if (config.run.engine != "edmd" || config.edmd.sleep_speed <= 0.0 || e.gravity <= 0.0 ||
       e.kick_max_impulse <= 0.0)
     return "";
-  const double original_mass = e.areal_density * M_PI * e.original_radius * e.original_radius;
+  const double original_mass = e.mass_of(e.original_radius);
   const double largest = (e.global_kick ? 2.0 : 1.0) * e.kick_max_impulse / original_mass;
   if (config.edmd.sleep_speed < largest) return "";
   std::ostringstream os;
