@@ -74,6 +74,19 @@ std::vector<std::string> other_engine_assignments(const std::vector<std::string>
   return other;
 }
 
+std::vector<std::string> scene_ignored_assignments(const std::vector<std::string>& sets) {
+  std::vector<std::string> ignored;
+  for (const std::string& s : sets) {
+    const std::string name = s.substr(0, s.find('='));
+    const auto dot = name.find('.');
+    const std::string section = trim(name.substr(0, dot));
+    const std::string key = dot == std::string::npos ? "" : trim(name.substr(dot + 1));
+    if (section != "box2d" && section != "edmd" && !(section == "run" && key == "engine"))
+      ignored.push_back(s);
+  }
+  return ignored;
+}
+
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
                              const std::string& a_name, const std::string& b_name) {
   std::set<std::string> keys;

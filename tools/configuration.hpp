@@ -47,6 +47,11 @@ struct Configuration {
 std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,
                                                   const std::string& engine);
 
+/// The assignments among `sets` that a scene run (`clogsim simulate`) would ignore: every one but
+/// box2d.*, edmd.* and run.engine. A scene brings its own gravity, material, walls and disks, and
+/// runs no experiment, so material.*, silo.*, experiment.* and the other run.* settings do nothing.
+std::vector<std::string> scene_ignored_assignments(const std::vector<std::string>& sets);
+
 /// The first setting in which two settings trees of SettingsRegistry::to_json() differ, as
 /// "section.key = A in a_name, B in b_name" (a missing key reads "(absent)"); "" if none.
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,

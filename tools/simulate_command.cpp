@@ -68,7 +68,8 @@ int simulate_command(const std::vector<std::string>& args) {
       "engine", po::value<std::string>(), "edmd or box2d (run.engine; default edmd)")(
       "out", po::value<std::string>(), "output JSON file, replaced atomically (default: stdout)")(
       "set", po::value<std::vector<std::string>>(&sets)->composing(),
-      "box2d.key=value or edmd.key=value, an engine setting (see `clogsim config`); repeatable");
+      "box2d.key=value or edmd.key=value, an engine setting (see `clogsim config`), or "
+      "run.engine=...; repeatable. The scene file holds gravity and material");
   const po::variables_map vm = parse_arguments(args, opts, "scene", "scene file");
   if (vm.count("help")) {
     std::cout << opts;
@@ -80,6 +81,12 @@ int simulate_command(const std::vector<std::string>& args) {
   const double until = parse_until(vm["until"].as<std::string>());
   if (vm.count("engine")) config.registry.set("run.engine", vm["engine"].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
+  // (after the registry, which names an unknown setting or a bad value first)
+  if (const auto ignored = scene_ignored_assignments(sets); !ignored.empty())
+    throw SettingsError("--set " + ignored.front() +
+                        " does nothing on a scene: its gravity, material, walls and disks come "
+                        "from the scene file, and it runs no experiment; simulate takes box2d.*, "
+                        "edmd.* and run.engine");
   for (const auto& s : other_engine_assignments(sets, config.run.engine))
     std::fprintf(stderr, "clogsim simulate: warning: --set %s has no effect on the %s engine\n",
                  s.c_str(), config.run.engine.c_str());

@@ -600,6 +600,21 @@ TEST(SceneCli, BadInputIsRefused) {
                  "cannot be written: the folder '" + file + "' is not a folder");
 }
 
+// A scene has its own gravity and material and runs no experiment: --set material.friction=0.2
+// ran with the file's 0.5, without a word (found by a read-only check of the README). Only the
+// engines' settings and run.engine apply; the rest is refused, after the registry's own checks.
+TEST(SceneCli, SettingsThatASceneIgnoresAreRefused) {
+  const std::string in = scene_file("clogsim_scene_cli_ignored.json", floor_scene()).string();
+  for (const std::string s : {"material.friction=0.2", "silo.width=2", "experiment.gravity=1",
+                              "run.seed=3", "run.duration=2"})
+    EXPECT_REFUSED(cli_refusal({in, "--until", "0.01", "--set", s}),
+                   "--set " + s + " does nothing on a scene");
+  EXPECT_REFUSED(cli_refusal({in, "--until", "0.01", "--set", "material.frictio=0.2"}),
+                 "unknown setting 'material.frictio'");
+  for (const std::string s : {"edmd.tc=1e-6", "box2d.time_step=1e-4", "run.engine=box2d"})
+    EXPECT_EQ(cli_refusal({in, "--until", "0.01", "--set", s}), "ACCEPTED") << s;
+}
+
 // Box2D computes in single precision and caps a body's motion per step; it states its time on its
 // step grid. What it would run as something else is refused (it used to run a 1e-46 kg disk as
 // 1 kg, a disk at 3000 m/s at its cap of 2000, and to label the state of t = 1 ms as 1.4 ms).
