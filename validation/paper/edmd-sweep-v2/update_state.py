@@ -15,7 +15,8 @@ import sys
 
 HERE = pathlib.Path(__file__).resolve().parent
 SWEEPS = ["pure", "mixed", "small-r", "pure-wedge", "pure-tc1e-6", "pure-tc1e-5", "pure-tc1e-8",
-          "mixed-tc1e-6", "pure-sleep1e-2", "pure-sleep3e-3"]
+          "mixed-tc1e-6", "pure-sleep1e-2", "pure-sleep3e-3",
+          "pure-sleep3e-4"]
 START, END = "## State\n", "## Which session ran what\n"
 
 
