@@ -2,6 +2,7 @@
 
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "events/edmd_engine.hpp"
 
@@ -64,11 +65,22 @@ void Configuration::validate() const {
   }
 }
 
+namespace {
+
+// The section and the key that an assignment "section.key=value" names, trimmed.
+std::pair<std::string, std::string> assigned_setting(const std::string& s) {
+  const std::string name = s.substr(0, s.find('='));
+  const auto dot = name.find('.');
+  return {trim(name.substr(0, dot)), dot == std::string::npos ? "" : trim(name.substr(dot + 1))};
+}
+
+}  // namespace
+
 std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,
                                                   const std::string& engine) {
   std::vector<std::string> other;
   for (const std::string& s : sets) {
-    const std::string section = trim(s.substr(0, s.find('.')));
+    const std::string section = assigned_setting(s).first;
     if ((section == "box2d" || section == "edmd") && section != engine) other.push_back(s);
   }
   return other;
@@ -77,10 +89,7 @@ std::vector<std::string> other_engine_assignments(const std::vector<std::string>
 std::vector<std::string> scene_ignored_assignments(const std::vector<std::string>& sets) {
   std::vector<std::string> ignored;
   for (const std::string& s : sets) {
-    const std::string name = s.substr(0, s.find('='));
-    const auto dot = name.find('.');
-    const std::string section = trim(name.substr(0, dot));
-    const std::string key = dot == std::string::npos ? "" : trim(name.substr(dot + 1));
+    const auto [section, key] = assigned_setting(s);
     if (section != "box2d" && section != "edmd" && !(section == "run" && key == "engine"))
       ignored.push_back(s);
   }
