@@ -626,7 +626,8 @@ int sweep_command(const std::vector<std::string>& args) {
       "mpi", "use MPI even if the launcher is not recognised (built with CLOGSIM_MPI)")(
       "log-every", po::value<double>()->default_value(600.0),
       "off a terminal, print every this many seconds how far each running realization has\n"
-      "got (simulated time, exits); 0: never");
+      "got (simulated time, exits, and the wall time left at its pace of discharge);\n"
+      "0: never");
   const po::variables_map vm = parse_arguments(args, opts, "config", "sweep config");
   if (vm.count("help")) {
     std::cout << opts << "\n";

@@ -18,6 +18,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -159,17 +161,30 @@ double remaining_core_seconds(const std::vector<RealizationStatus>& rows);
 /// The rows as a Markdown table, then one line: done / total, wall seconds spent, core-hours left.
 std::string status_table(const std::vector<RealizationStatus>& rows);
 
-/// How far a running realization has got: simulated seconds of discharge `t` after `wall`
-/// seconds of wall time (settling included, over every process that has run it).
-struct RunningPace {
+/// One reading of a running realization's summary.json: `t` simulated seconds of discharge after
+/// `wall` seconds of wall time (the settling included, over every process that has run it).
+struct SummaryReading {
   double t = 0.0, wall = 0.0;
+};
+
+/// The pace of the discharge [wall s per simulated s] between two readings of one realization:
+/// (now.wall - first.wall) / (now.t - first.t); NaN if it has not advanced since `first`. Not
+/// wall / t: that counts the settling (and any earlier process's lost work), which can dwarf the
+/// first seconds of discharge and make the first estimates of what is left many times too long.
+double discharge_pace(const SummaryReading& first, const SummaryReading& now);
+
+/// A running realization: `t` simulated seconds of discharge reached, and its discharge pace
+/// (NaN while not yet measured: still settling, or not advanced since first read).
+struct RunningPace {
+  double t = 0.0, pace = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Wall seconds until a sweep is done (its terminal line's ETA), from the pace of
 /// the running realizations (`running`, the jobs at work) on `duration` seconds of discharge each:
-/// each running one needs wall / t * (duration - t), each of the `waiting` ones the mean pace
-/// times duration, shared by as many jobs as are running. NaN if no running one has reached
-/// t > 0 yet.
+/// each running one with a pace needs pace * (duration - t); each running one without, and each
+/// of the `waiting` ones, the mean pace of those with one for what it has left; all of it shared
+/// by as many jobs as are running (the settling of those not yet begun is not counted). NaN if no
+/// running one has a pace yet.
 double eta_from_running(const std::vector<RunningPace>& running, std::size_t waiting,
                         double duration);
 
@@ -190,7 +205,9 @@ class SweepProgress {
 
  private:
   void log_running();
-  std::vector<RunningPace> running_paces() const;  // of those with a summary.json yet
+  std::vector<RunningPace> running_paces();
+  // The realization's progress in `summary` and its pace since this process first read it.
+  RunningPace pace_of(const std::string& name, const SummaryReading& now);
   std::size_t total_, done_, to_run_, ran_ = 0, failed_ = 0, left_ = 0;
   std::filesystem::path dir_;
   double log_every_, duration_;
@@ -198,6 +215,7 @@ class SweepProgress {
   double start_, last_log_;
   double last_eta_read_ = -1e300, eta_ = 0.0;  // the terminal line's ETA, re-read every 5 s
   std::set<std::string> running_;              // names of the realizations in flight
+  std::map<std::string, SummaryReading> first_reading_;  // of each, by this process
 };
 
 /// SIGINT/SIGTERM set the flag returned by sweep_stop_flag() while a SweepSignals lives.

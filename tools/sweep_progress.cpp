@@ -1,6 +1,7 @@
 // The progress of `clogsim sweep`: a line redrawn on a terminal (done / total, running, failed,
 // ETA), or, in a log, a line every --log-every seconds with how far each running realization has
-// got. The ETA comes from the running realizations' own pace (their summary.json).
+// got. The ETA comes from the running realizations' own pace of discharge (their summary.json,
+// read twice at least: the pace between the readings leaves the settling out).
 #include <unistd.h>
 
 #include <algorithm>
@@ -59,6 +60,7 @@ void SweepProgress::started(const SweepItem& item) {
 
 void SweepProgress::finished(const SweepItem& item, int status) {
   running_.erase(item.name);
+  first_reading_.erase(item.name);
   std::string what;
   if (status == 0) {
     ++done_;
@@ -88,17 +90,18 @@ void SweepProgress::finished(const SweepItem& item, int status) {
 
 void SweepProgress::redraw() {
   const double now = now_seconds();
-  if (!tty_) {
-    if (log_every_ > 0.0 && now - last_log_ >= log_every_) log_running();
-    return;
-  }
   const double elapsed = now - start_;
   const std::size_t left = to_run_ - ran_ - failed_ - left_;
-  // The running realizations' pace (which counts what they have done: an event-driven one takes
-  // hours), else the time per finished realization.
+  // Every 5 s, in a log too: the running realizations' summaries, so that the pace of each is
+  // measured from soon after its discharge begins; the terminal line's ETA from those paces,
+  // else from the time per finished realization.
   if (now - last_eta_read_ >= 5.0) {
     last_eta_read_ = now;
     eta_ = eta_from_running(running_paces(), left - std::min(left, running_.size()), duration_);
+  }
+  if (!tty_) {
+    if (log_every_ > 0.0 && now - last_log_ >= log_every_) log_running();
+    return;
   }
   char eta[32] = "?";
   if (std::isfinite(eta_))
@@ -110,30 +113,44 @@ void SweepProgress::redraw() {
   std::fflush(stderr);
 }
 
+double discharge_pace(const SummaryReading& first, const SummaryReading& now) {
+  if (!(now.t > first.t)) return std::numeric_limits<double>::quiet_NaN();
+  return (now.wall - first.wall) / (now.t - first.t);
+}
+
 double eta_from_running(const std::vector<RunningPace>& running, std::size_t waiting,
                         double duration) {
-  double longest = 0.0, total = 0.0, pace_sum = 0.0;
+  double pace_sum = 0.0;
   int paced = 0;
+  for (const auto& r : running)
+    if (std::isfinite(r.pace)) pace_sum += r.pace, ++paced;
+  if (paced == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double mean_pace = pace_sum / paced;
+  double longest = 0.0, total = double(waiting) * mean_pace * duration;
   for (const auto& r : running) {
-    if (!(r.t > 0.0)) continue;
-    const double pace = r.wall / r.t, left = pace * std::max(0.0, duration - r.t);
+    const double pace = std::isfinite(r.pace) ? r.pace : mean_pace;
+    const double left = pace * std::max(0.0, duration - r.t);
     longest = std::max(longest, left);
     total += left;
-    pace_sum += pace;
-    ++paced;
   }
-  if (paced == 0) return std::numeric_limits<double>::quiet_NaN();
-  total += double(waiting) * pace_sum / paced * duration;
   return std::max(longest, total / double(std::max<std::size_t>(1, running.size())));
 }
 
-std::vector<RunningPace> SweepProgress::running_paces() const {
+RunningPace SweepProgress::pace_of(const std::string& name, const SummaryReading& now) {
+  auto [first, fresh] = first_reading_.try_emplace(name, now);
+  // A run begun again from an earlier point (from the start, when its checkpoint could not be
+  // used) writes smaller times than the summary it found: measure from there.
+  if (!fresh && now.t < first->second.t) first->second = now;
+  return {now.t, discharge_pace(first->second, now)};
+}
+
+std::vector<RunningPace> SweepProgress::running_paces() {
   std::vector<RunningPace> paces;
   for (const auto& name : running_) {
-    RunningPace p;  // t = 0: no summary before the first second of discharge
+    RunningPace p;  // no summary before the first second of discharge
     try {
       const auto s = run_summary(dir_, name);
-      p = {s["duration"].get<double>(), s["wall_seconds"].get<double>()};
+      p = pace_of(name, {s["duration"].get<double>(), s["wall_seconds"].get<double>()});
     } catch (const std::exception&) {
     }
     paces.push_back(p);
@@ -150,14 +167,17 @@ void SweepProgress::log_running() {
     std::string at = "starting or settling";  // no summary before the first second of discharge
     try {
       const auto s = run_summary(dir_, name);
-      const double t = s["duration"].get<double>(), wall = s["wall_seconds"].get<double>();
+      const double t = s["duration"].get<double>();
+      const RunningPace p = pace_of(name, {t, s["wall_seconds"].get<double>()});
       char buf[128];
       std::snprintf(buf, sizeof buf, "t = %.0f of %.0f s, %ld exits", t, duration_,
                     s["exits_original"].get<long>() + s["exits_added"].get<long>());
       at = buf;
-      // The pace so far (wall seconds per simulated second, the settling included, over every
-      // process that has run it) applied to the discharge left.
-      if (t > 0.0 && t < duration_) at += ", " + wall_time(wall / t * (duration_ - t)) + " left";
+      // The pace of the discharge since this process first read the summary (not wall / t,
+      // which counts the settling), applied to the discharge left.
+      if (t < duration_)
+        at += std::isfinite(p.pace) ? ", " + wall_time(p.pace * (duration_ - t)) + " left"
+                                    : std::string(", pace not yet measured");
     } catch (const std::exception&) {
     }
     line += (line.empty() ? "" : "; ") + name + " (" + at + ")";

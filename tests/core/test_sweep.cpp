@@ -18,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -552,18 +553,29 @@ TEST(Sweep, TheResultsLockWaitsOnThroughASignal) {
   fs::remove_all(dir);
 }
 
+// The pace of a running realization is measured between two readings of its summary, so that
+// the settling before t = 0 does not count: 300 s of settling, then 10 wall s per simulated s.
+TEST(Sweep, DischargePaceLeavesTheSettlingOut) {
+  const SummaryReading first{1.0, 310.0}, later{5.0, 350.0};
+  EXPECT_DOUBLE_EQ(discharge_pace(first, later), 10.0);
+  EXPECT_GT(later.wall / later.t, 60.0);                  // what wall / t would have said
+  EXPECT_TRUE(std::isnan(discharge_pace(first, first)));  // not advanced: unknown
+  EXPECT_TRUE(std::isnan(discharge_pace(later, first)));  // gone back: unknown
+}
+
 // The terminal line's ETA before any realization has finished, from the running ones' pace.
 TEST(Sweep, EtaFromTheRunningRealizations) {
   // Two running at 10 and 20 wall s per simulated s, 100 s of discharge: 900 s and 1600 s left.
-  EXPECT_DOUBLE_EQ(eta_from_running({{10.0, 100.0}, {20.0, 400.0}}, 0, 100.0), 1600.0);
+  EXPECT_DOUBLE_EQ(eta_from_running({{10.0, 10.0}, {20.0, 20.0}}, 0, 100.0), 1600.0);
   // Three more waiting, at the mean pace of 15 s/s: 3 x 1500 s; (900 + 1600 + 4500) / 2 jobs.
-  EXPECT_DOUBLE_EQ(eta_from_running({{10.0, 100.0}, {20.0, 400.0}}, 3, 100.0), 3500.0);
-  // One still settling (t = 0) counts as a job but sets no pace.
-  EXPECT_DOUBLE_EQ(eta_from_running({{50.0, 500.0}, {0.0, 30.0}}, 1, 100.0),
-                   (500.0 + 1000.0) / 2.0);
-  EXPECT_TRUE(std::isnan(eta_from_running({{0.0, 30.0}}, 4, 100.0)));
+  EXPECT_DOUBLE_EQ(eta_from_running({{10.0, 10.0}, {20.0, 20.0}}, 3, 100.0), 3500.0);
+  // One still settling (no pace yet) counts as a job and needs its whole discharge at the mean
+  // pace: (500 + 1000 + 1000 for the waiting one) / 2 jobs.
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_DOUBLE_EQ(eta_from_running({{50.0, 10.0}, {0.0, unknown}}, 1, 100.0), 2500.0 / 2.0);
+  EXPECT_TRUE(std::isnan(eta_from_running({{0.0, unknown}}, 4, 100.0)));
   EXPECT_TRUE(std::isnan(eta_from_running({}, 4, 100.0)));
-  EXPECT_DOUBLE_EQ(eta_from_running({{100.0, 700.0}}, 0, 100.0), 0.0);  // about to finish
+  EXPECT_DOUBLE_EQ(eta_from_running({{100.0, 7.0}}, 0, 100.0), 0.0);  // about to finish
 }
 
 TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
@@ -695,9 +707,13 @@ TEST(Sweep, LogsTheProgressOfRunningRealizations) {
   const std::string text = slurp(log);
   EXPECT_NE(text.find("0/1 done, 0 failed"), std::string::npos) << text;
   EXPECT_NE(text.find("running: box2d_r0.4_chi0_0 (t = "), std::string::npos) << text;
-  // Out of the whole discharge, with the wall time the rest needs at the pace so far.
+  // Out of the whole discharge; at the first reading of a summary the pace is not known, then the
+  // wall time the rest needs at the pace since then.
   EXPECT_NE(text.find(" of 60 s, "), std::string::npos) << text;
-  EXPECT_NE(text.find(" left)"), std::string::npos) << text;
+  const auto unknown = text.find(" exits, pace not yet measured)"), known = text.find(" left)");
+  EXPECT_NE(unknown, std::string::npos) << text;
+  EXPECT_NE(known, std::string::npos) << text;
+  EXPECT_LT(unknown, known) << text;
   // The default (600 s) says nothing during so short a sweep.
   ASSERT_EQ(run({"sweep", ini, "--out", dir / "out2"}, dir / "log2.txt"), 0);
   EXPECT_EQ(slurp(dir / "log2.txt").find("running:"), std::string::npos);
