@@ -15,6 +15,10 @@
 namespace clogsim {
 namespace edmd_detail {
 
+// A collision is executed only if the pair's gap is below this fraction of the smaller radius
+// (edmd_engine.cpp, "Round-off"); the stall guard names a disk too fast for it.
+inline constexpr double kRecheckGap = 1e-8;
+
 // Every digit of x, so that a message names the exact time or position.
 inline std::string fmt(double x) {
   std::ostringstream s;

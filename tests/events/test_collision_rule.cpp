@@ -345,7 +345,7 @@ TEST(CollisionRule, RejectsBadInput) {
   EXPECT_THROW(validate(CollisionRule{0.1, 0.5, 1.5}), std::invalid_argument);
 }
 
-// The engine's lift (events/edmd_engine.cpp, lifted_restitution) asks a disk that touches an
+// The engine's lift (events/edmd_collisions.cpp, lifted_restitution) asks a disk that touches an
 // immovable body almost at rest for an outgoing normal speed v_min, as a restitution
 // e = v_min / approach: up to ~1e19. The rule must then give v_min, whatever the disk's spin: a
 // normal speed that carried the rounding of the spin term launched a disk at 129 m/s (the seventh
