@@ -12,6 +12,7 @@
 // with a fresh stamp.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -19,9 +20,12 @@
 #include <vector>
 
 #include "events/edmd_engine.hpp"
+#include "events/edmd_engine_internal.hpp"
 #include "geometry/contact_time.hpp"
 
 namespace clogsim {
+
+using edmd_detail::fmt;
 
 namespace {
 
@@ -149,6 +153,75 @@ nlohmann::json EdmdEngine::save_state() const {
             {"at_kick", forced_unsupported_at_kick_}}}};
 }
 
+// A damaged state that still parses must neither crash nor hang the engine (a cell list with a
+// cycle would loop the neighbour scan for ever): every index it holds is checked against this
+// scene. The cell lists are walked once: each disk must be in exactly one, its cell's, with
+// back links that match. Every event must belong to its slot, name a body that exists, and not
+// lie in the past. (A state with these intact can still be wrong; the checkpoint file's checksum,
+// tools/realization.cpp, is what catches damage to the numbers.)
+void EdmdEngine::check_indices(const std::vector<Disk>& disks, const std::vector<int>& heads,
+                               const std::vector<int>& corner_live, const EventQueue& queue,
+                               const std::array<Event, kRecentEvents>& recent, int lift_disk,
+                               double time) const {
+  auto refuse = [](const std::string& what) {
+    throw std::invalid_argument("EdmdEngine::restore_state: " + what);
+  };
+  const int n = static_cast<int>(disks.size());
+  auto disk_or_none = [&](int k) { return k >= -1 && k < n; };
+  if (!(time >= 0.0) || !std::isfinite(time)) refuse("the time " + fmt(time) + " is not a time");
+  std::vector<char> listed(n, 0);
+  for (std::size_t c = 0; c < heads.size(); ++c) {
+    if (!disk_or_none(heads[c]))
+      refuse("the cell list of cell " + std::to_string(c) + " starts at disk " +
+             std::to_string(heads[c]) + ", of " + std::to_string(n));
+    for (int k = heads[c], prev = -1; k >= 0; prev = k, k = disks[k].next) {
+      const Disk& d = disks[k];
+      if (listed[k] || d.cell != static_cast<int>(c) || d.prev != prev || !disk_or_none(d.next))
+        refuse("the cell list of cell " + std::to_string(c) + " is broken at disk " +
+               std::to_string(k) + " (listed twice, in another cell, or with a bad link)");
+      listed[k] = 1;
+    }
+  }
+  for (int k = 0; k < n; ++k)
+    if (!listed[k]) refuse("disk " + std::to_string(k) + " is in no cell list");
+  for (std::size_t c = 0; c < corner_live.size(); ++c)
+    if (corner_live[c] < 0 || corner_live[c] > static_cast<int>(walls_.size()))
+      refuse("corner " + std::to_string(c) + " has " + std::to_string(corner_live[c]) +
+             " live walls");
+  const int walls = static_cast<int>(walls_.size()), corners = static_cast<int>(corners_.size());
+  for (int id = 0; id < queue.size(); ++id) {
+    const Event& e = queue.event(id);
+    bool other_ok = true;
+    switch (e.kind) {
+      case EventKind::kDiskDisk:
+        other_ok = e.other >= 0 && e.other < n && e.other != id;
+        break;
+      case EventKind::kDiskWall:
+        other_ok = e.other >= 0 && e.other < walls;
+        break;
+      case EventKind::kDiskCorner:
+        other_ok = e.other >= 0 && e.other < corners;
+        break;
+      case EventKind::kCell:
+        other_ok = e.other >= 0 && e.other < 4;
+        break;
+      case EventKind::kExit:
+        other_ok = e.other == -1;
+        break;
+      case EventKind::kNone:
+        other_ok = e.time == geometry::kNever;
+        break;
+    }
+    if (e.disk != id || !other_ok || !(e.time >= time) || disks[id].t > time)
+      refuse("the event of disk " + std::to_string(id) + " (" + to_string(e.kind) + " of disk " +
+             std::to_string(e.disk) + " with " + std::to_string(e.other) +
+             " at t = " + fmt(e.time) + ") does not fit the state at t = " + fmt(time));
+  }
+  for (const Event& e : recent)
+    if (!disk_or_none(e.disk)) refuse("a recent event names disk " + std::to_string(e.disk));
+  if (!disk_or_none(lift_disk)) refuse("the lifted disk is " + std::to_string(lift_disk));
+}
+
 void EdmdEngine::restore_state(const nlohmann::json& s) {
   auto refuse = [](const std::string& what) {
     throw std::invalid_argument("EdmdEngine::restore_state: " + what);
@@ -193,6 +266,12 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       if (!same_bits(j.at("radius").get<double>(), d.radius) ||
           !same_bits(j.at("mass").get<double>(), d.mass))
         mismatch("disk " + std::to_string(i) + " has another radius or mass than in the scene");
+      // Fixed by the scene too (edmd_setup.cpp): a state that says otherwise is damaged.
+      if (!same_bits(j.at("inv_mass").get<double>(), d.inv_mass) ||
+          !same_bits(j.at("inv_inertia").get<double>(), d.inv_inertia))
+        refuse("disk " + std::to_string(i) +
+               " has another inverse mass or inertia than 1 / its "
+               "mass and inertia");
       d.pos = vec(j.at("pos"));
       d.vel = vec(j.at("vel"));
       d.t = j.at("t").get<double>();
@@ -205,12 +284,14 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
       d.instant_hits = j.at("instant_hits").get<int>();
       d.angle = j.at("angle").get<double>();
       d.omega = j.at("omega").get<double>();
-      d.inv_mass = j.at("inv_mass").get<double>();
-      d.inv_inertia = j.at("inv_inertia").get<double>();
       d.last_collision = j.at("last_collision").get<double>();
       d.last_lift = j.at("last_lift").get<double>();
       if (d.cell < 0 || d.cell >= static_cast<int>(heads_.size()))
         refuse("disk " + std::to_string(i) + " is in no cell of this grid");
+      for (double x : {d.pos.x(), d.pos.y(), d.vel.x(), d.vel.y(), d.t, d.angle, d.omega,
+                       d.last_collision, d.last_lift})
+        if (!std::isfinite(x)) refuse("disk " + std::to_string(i) + " has a non-finite state");
+      if (d.instant_hits < 0) refuse("disk " + std::to_string(i) + " has negative instant_hits");
     }
     EventQueue queue(static_cast<int>(disks_.size()));
     for (int id = 0; id < queue.size(); ++id) queue.set(id, event_of(s.at("events")[id]));
@@ -235,6 +316,7 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     const auto wall_live = s.at("wall_live").get<std::vector<bool>>();
     const auto corner_live = s.at("corner_live_walls").get<std::vector<int>>();
     const double time = s.at("time").get<double>();
+    check_indices(restored, heads, corner_live, queue, recent, s.at("lift_disk").get<int>(), time);
     const auto stamp = s.at("stamp").get<std::uint64_t>();
     const int lift_disk = s.at("lift_disk").get<int>();
     const Vec2 lift_delta = vec(s.at("lift_delta"));

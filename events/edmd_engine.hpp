@@ -215,6 +215,10 @@ class EdmdEngine final : public Engine {
   static constexpr int kRecentEvents = 16;
   std::array<Event, kRecentEvents> recent_{};  // ring buffer: the last events executed
   long long recent_count_ = 0;                 // events ever put in it
+  void check_indices(const std::vector<Disk>& disks, const std::vector<int>& heads,
+                     const std::vector<int>& corner_live, const EventQueue& queue,
+                     const std::array<Event, kRecentEvents>& recent, int lift_disk,
+                     double time) const;  // of a state to restore (edmd_checkpoint.cpp)
 
   // pressure (counters "virial": sum over disk-disk collisions of r_ij . J_i, with r_ij from
   // j to i and J_i the impulse on i; "kinetic_time_integral": translational kinetic energy

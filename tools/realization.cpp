@@ -6,6 +6,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <boost/crc.hpp>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -71,6 +72,12 @@ class ProgressBar final : public ExperimentObserver {
 namespace fs = std::filesystem;
 constexpr int kCheckpointVersion = 1;
 
+std::uint32_t crc32(const std::vector<std::uint8_t>& bytes) {
+  boost::crc_32_type crc;
+  crc.process_bytes(bytes.data(), bytes.size());
+  return crc.checksum();
+}
+
 nlohmann::json read_checkpoint(const fs::path& dir) {
   const fs::path path = dir / kCheckpointFile;
   std::ifstream in(path, std::ios::binary);
@@ -79,13 +86,8 @@ nlohmann::json read_checkpoint(const fs::path& dir) {
                         " cannot be read: nothing to resume from (an edmd run writes it every "
                         "simulated second of the discharge and removes it when complete; a box2d "
                         "run has none)");
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                        std::istreambuf_iterator<char>());
-  try {
-    return nlohmann::json::from_cbor(bytes);
-  } catch (const nlohmann::json::exception& e) {
-    throw CheckpointDamaged(path.string() + " is damaged: " + e.what());
-  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return checkpoint_from_bytes(bytes, path.string());
 }
 
 // The builds a checkpoint lists. One written before builds were recorded has none; a list that is
@@ -327,8 +329,7 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
                                {"files", files},
                                {"wall_seconds", wall()},
                                {"builds", builds}};
-    const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
-    write_file_atomically(dir / kCheckpointFile, std::string(bytes.begin(), bytes.end()));
+    write_file_atomically(dir / kCheckpointFile, checkpoint_bytes(cp));
   };
   // (a checkpoint is taken at report next_report - 1, i.e. that many seconds after the opening)
   ProgressBar bar(tracker, options.resume ? resume_from.next_report - 1.0 : 0.0);
@@ -346,6 +347,28 @@ nlohmann::json run_realization(const Configuration& config, const std::filesyste
     fs::remove(dir / kCheckpointFile, ec);  // a complete run needs none
   }
   return summary();
+}
+
+std::string checkpoint_bytes(const nlohmann::json& checkpoint) {
+  nlohmann::json::binary_t cbor(nlohmann::json::to_cbor(checkpoint));
+  const std::uint32_t crc = crc32(cbor);
+  const std::vector<std::uint8_t> bytes =
+      nlohmann::json::to_cbor({{"cbor", std::move(cbor)}, {"crc32", crc}});
+  return std::string(bytes.begin(), bytes.end());
+}
+
+nlohmann::json checkpoint_from_bytes(const std::string& bytes, const std::string& where) {
+  try {
+    nlohmann::json file = nlohmann::json::from_cbor(bytes);
+    if (!file.is_object() || !file.contains("cbor")) return file;  // (from before the checksums)
+    const nlohmann::json::binary_t& cbor = file.at("cbor").get_binary();
+    const auto crc = file.at("crc32").get<std::uint32_t>();
+    if (crc32(cbor) != crc)
+      throw CheckpointDamaged(where + " is damaged: its checksum does not match its content");
+    return nlohmann::json::from_cbor(cbor);
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointDamaged(where + " is damaged: " + e.what());
+  }
 }
 
 }  // namespace clogsim

@@ -28,6 +28,16 @@ inline constexpr const char* kBuildUnrecorded = "unrecorded";
 /// The file a run's checkpoint is kept in, inside its folder (removed when the run completes).
 inline constexpr const char* kCheckpointFile = "checkpoint.cbor";
 
+/// The bytes of a checkpoint file: the checkpoint as CBOR, wrapped with the CRC-32 of those bytes
+/// in a CBOR object {"cbor": bytes, "crc32": n}. Damage to the numbers can leave a state that
+/// parses and fits the scene, and a resumed run would go on from it without a word; the checksum
+/// finds it.
+std::string checkpoint_bytes(const nlohmann::json& checkpoint);
+/// The checkpoint in the bytes of a checkpoint file `where`: CheckpointDamaged if they do not
+/// parse or the checksum does not match. A file from before the checksums (2026-12-25), the
+/// checkpoint itself as CBOR, is read as it is.
+nlohmann::json checkpoint_from_bytes(const std::string& bytes, const std::string& where);
+
 /// The checkpoint of a run folder belongs to other settings than the run's, or to another version
 /// of clogsim's checkpoint or of the engine's state: resuming would mix two runs, and redoing the
 /// run would discard the other one (a sweep keeps the folder as it is). (A setting that the

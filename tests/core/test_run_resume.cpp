@@ -249,7 +249,23 @@ TEST(RunResume, ARunNamesTheBuildsThatRanIt) {
 
   const fs::path cp_file = dir / kCheckpointFile;
   const std::string cp_bytes = slurp(cp_file);
-  ASSERT_EQ(nlohmann::json::from_cbor(cp_bytes)["builds"], nlohmann::json::array({id}));
+  ASSERT_EQ(checkpoint_from_bytes(cp_bytes, "cp")["builds"], nlohmann::json::array({id}));
+  // The checksum: one bit changed anywhere in the state is found (such damage can leave a state
+  // that parses and fits); a file from before the checksums, the checkpoint itself as CBOR, is
+  // read as it is.
+  for (std::size_t at : {cp_bytes.size() / 3, cp_bytes.size() / 2, cp_bytes.size() - 8}) {
+    std::string flipped = cp_bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    try {
+      checkpoint_from_bytes(flipped, "cp");
+      ADD_FAILURE() << "a changed byte at " << at << " passed";
+    } catch (const CheckpointDamaged& e) {
+      EXPECT_NE(std::string(e.what()).find("cp is damaged"), std::string::npos) << e.what();
+    }
+  }
+  const nlohmann::json plain = checkpoint_from_bytes(cp_bytes, "cp");
+  const std::vector<std::uint8_t> old_file = nlohmann::json::to_cbor(plain);
+  EXPECT_EQ(checkpoint_from_bytes(std::string(old_file.begin(), old_file.end()), "cp"), plain);
   const std::string egress = slurp(dir / "egress.csv"), arches = slurp(dir / "arches.jsonl"),
                     summary = slurp(dir / "summary.json");
   auto restore = [&] {  // the stopped run as it was

@@ -205,6 +205,63 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   }
 }
 
+// A damaged state whose indices do not fit the scene is refused with a message, before it can
+// crash the engine (an index out of range) or hang it (a cell list with a cycle).
+TEST(EdmdCheckpoint, DamagedIndicesAreRefused) {
+  const Scene s = test::silo_scene(kN, 0.3, 0.3, 3);
+  EdmdSettings set;
+  EdmdEngine eng(s, set);
+  eng.advance(0.2);
+  const nlohmann::json state = eng.save_state();
+  ASSERT_EQ(refusal(s, set, state), "accepted");
+  // A disk at the head of a list, and one linked after another (the lists of the grid).
+  int head = -1, cell = -1;
+  for (std::size_t c = 0; c < state["heads"].size() && head < 0; ++c)
+    if (state["heads"][c].get<int>() >= 0) head = state["heads"][c], cell = static_cast<int>(c);
+  ASSERT_GE(head, 0);
+  auto changed = [&](auto&& change) {
+    nlohmann::json bad = state;
+    change(bad);
+    return refusal(s, set, bad);
+  };
+  auto says = [](const std::string& refusal, const std::string& what) {
+    return refusal.find(what) != std::string::npos;
+  };
+  const std::string broken = "the cell list of cell " + std::to_string(cell) + " is broken";
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][head]["next"] = head; }), broken));  // cycle
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][head]["next"] = kN; }), broken));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][head]["next"] = 12345; }), broken));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][head]["prev"] = 3; }), broken));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["heads"][cell] = 999; }), "starts at disk 999"));
+  EXPECT_TRUE(says(changed([&](auto& b) {
+                     for (auto& h : b["heads"]) h = 0;
+                   }),
+                   "is broken at disk 0"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["heads"][cell] = -1; }), "is in no cell list"));
+  // The disks' states, the events and the other indices.
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][2]["inv_inertia"] = 1.0; }),
+                   "disk 2 has another inverse mass or inertia"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][2]["pos"][0] = nullptr; }),
+                   "incomplete or malformed"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][2]["vel"][1] = 1e308 * 10; }),
+                   "disk 2 has a non-finite state"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["events"][5][2] = 6; }), "the event of disk 5"));
+  EXPECT_TRUE(says(changed([&](auto& b) {
+                     b["events"][5][1] = static_cast<int>(EventKind::kDiskDisk);
+                     b["events"][5][3] = kN;
+                   }),
+                   "the event of disk 5"));
+  EXPECT_TRUE(says(changed([&](auto& b) {
+                     b["events"][5][1] = static_cast<int>(EventKind::kDiskWall);
+                     b["events"][5][3] = 1000;
+                   }),
+                   "the event of disk 5"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["events"][5][0] = 0.1; }), "the event of disk 5"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["recent"][0][2] = kN; }), "a recent event names"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["lift_disk"] = 999; }), "the lifted disk is 999"));
+  EXPECT_TRUE(says(changed([&](auto& b) { b["time"] = -1.0; }), "is not a time"));
+}
+
 // A checkpoint written before the energy audit existed (no "energy_audit"), before the time of
 // unsupported forced sleepers was counted (no "forced_unsupported_frozen"), or before the balance
 // audit's rolling classes, is continued, with

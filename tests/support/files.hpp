@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/realization.hpp"
+
 namespace clogsim::test_support {
 
 /// The whole content of file p ("" if it cannot be read).
@@ -26,14 +28,14 @@ inline std::filesystem::path write(const std::filesystem::path& p, const std::st
   return p;
 }
 
-/// Writes to `file` the checkpoint `cbor_bytes` with change(checkpoint) applied.
+/// Writes to `file` the checkpoint in `cbor_bytes` (the bytes of a checkpoint file) with
+/// change(checkpoint) applied, with a checksum that fits.
 template <class Change>
 void write_changed_checkpoint(const std::filesystem::path& file, const std::string& cbor_bytes,
                               Change change) {
-  nlohmann::json cp = nlohmann::json::from_cbor(cbor_bytes);
+  nlohmann::json cp = checkpoint_from_bytes(cbor_bytes, file.string());
   change(cp);
-  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(cp);
-  write(file, std::string(bytes.begin(), bytes.end()));
+  write(file, checkpoint_bytes(cp));
 }
 
 /// The same with change(settings) applied to its recorded settings (the "settings" object of the
