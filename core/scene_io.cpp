@@ -380,9 +380,19 @@ Scene scene_from_json(const json& j, const std::string& source) {
 }
 
 Scene parse_scene(const std::string& text, const std::string& source) {
+  // A scene is 3 levels deep (disks[i].x). Far deeper nesting is refused as it is read: a value
+  // 1e5 levels deep parses, but describing it in a refusal (json::dump recurses) overflowed the
+  // stack (found by a read-only audit).
+  constexpr int kMaxDepth = 64;
+  auto shallow = [&](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxDepth)
+      throw SettingsError(source + ": the JSON is nested more than " + std::to_string(kMaxDepth) +
+                          " levels deep; a scene is 3 levels deep (disks[i].x)");
+    return true;
+  };
   json j;
   try {
-    j = json::parse(text);
+    j = json::parse(text, shallow);
   } catch (const json::exception& e) {
     // nlohmann's messages start with "[json.exception.parse_error.101] "; keep the sentence.
     std::string what = e.what();

@@ -183,6 +183,12 @@ int clog_survival_command(const std::vector<std::string>& args) {
   const double run_skin = wall_skin_of(config);
   if (vm.count("engine")) config.registry.set("run.engine", vm["engine"].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
+  // (after the registry, which names an unknown setting or a bad value first)
+  if (const auto other = non_engine_assignments(sets); !other.empty())
+    throw SettingsError("--set " + other.front() +
+                        " would change the run whose clogs are replayed (its silo, disks, material "
+                        "and kicks come from its config.ini); clog-survival takes box2d.*, edmd.* "
+                        "and run.engine");
   config.validate();
   if (const std::string w = sleep_outruns_kicks_warning(config); !w.empty())
     std::cerr << "clogsim clog-survival: warning: " << w << "\n";

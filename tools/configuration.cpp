@@ -55,14 +55,19 @@ void Configuration::validate() const {
     }
   }
   // Box2D keeps the experiment's clocks on its step grid: a step longer than the kick period
-  // would merge kicks (at 1 s, five kicks of a 0.5 s run became one, and it ran 0.9 s).
-  if (run.engine == "box2d" && box2d.time_step > experiment.kick_period) {
-    std::ostringstream os;
-    os << "box2d.time_step = " << box2d.time_step
-       << " s is longer than experiment.kick_period = " << experiment.kick_period
-       << " s: the kicks could not be applied on Box2D's step grid";
-    throw SettingsError(os.str());
-  }
+  // would merge kicks (at 1 s, five kicks of a 0.5 s run became one, and it ran 0.9 s), and one
+  // longer than the clog time would find the same clog again and again in one frozen state (at
+  // clog_time = 1e-6 s, 250226 times in a 0.5 s run, with a 1.29 GB arches.jsonl).
+  const std::pair<const char*, double> clocks[] = {
+      {"experiment.kick_period", experiment.kick_period},
+      {"experiment.clog_time", experiment.clog_time}};
+  for (const auto& [name, period] : clocks)
+    if (run.engine == "box2d" && box2d.time_step > period) {
+      std::ostringstream os;
+      os << "box2d.time_step = " << box2d.time_step << " s is longer than " << name << " = "
+         << period << " s: the experiment's clocks could not be kept on Box2D's step grid";
+      throw SettingsError(os.str());
+    }
 }
 
 namespace {
@@ -86,7 +91,7 @@ std::vector<std::string> other_engine_assignments(const std::vector<std::string>
   return other;
 }
 
-std::vector<std::string> scene_ignored_assignments(const std::vector<std::string>& sets) {
+std::vector<std::string> non_engine_assignments(const std::vector<std::string>& sets) {
   std::vector<std::string> ignored;
   for (const std::string& s : sets) {
     const auto [section, key] = assigned_setting(s);

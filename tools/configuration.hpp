@@ -47,10 +47,12 @@ struct Configuration {
 std::vector<std::string> other_engine_assignments(const std::vector<std::string>& sets,
                                                   const std::string& engine);
 
-/// The assignments among `sets` that a scene run (`clogsim simulate`) would ignore: every one but
-/// box2d.*, edmd.* and run.engine. A scene brings its own gravity, material, walls and disks, and
-/// runs no experiment, so material.*, silo.*, experiment.* and the other run.* settings do nothing.
-std::vector<std::string> scene_ignored_assignments(const std::vector<std::string>& sets);
+/// The assignments among `sets` that are not the engines' settings: every one but box2d.*,
+/// edmd.* and run.engine. The commands that take only those refuse the rest: a scene run
+/// (`clogsim simulate`) brings its own gravity, material, walls and disks and runs no experiment;
+/// `clogsim clog-survival` replays a run's clogged states in that run's silo, with its disks and
+/// kicks (a --set silo.width=0.5 put a clog of a 1 m silo into a 0.5 m one, and it "held").
+std::vector<std::string> non_engine_assignments(const std::vector<std::string>& sets);
 
 /// The first setting in which two settings trees of SettingsRegistry::to_json() differ, as
 /// "section.key = A in a_name, B in b_name" (a missing key reads "(absent)"); "" if none.

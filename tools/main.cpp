@@ -2,6 +2,8 @@
 // turns errors into exit codes: 2 for bad input (a sentence naming the setting), 1 for a failure
 // during the run, 0 for success.
 #include <boost/program_options/errors.hpp>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -64,13 +66,9 @@ int config_command(const std::vector<std::string>& args) {
 }
 }  // namespace clogsim
 
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return 2;
-  }
-  const std::string cmd = argv[1];
-  const std::vector<std::string> args(argv + 2, argv + argc);
+namespace {
+
+int dispatch(const std::string& cmd, const std::vector<std::string>& args, const char* argv0) {
   try {
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
       std::cout << kUsage;
@@ -87,9 +85,9 @@ int main(int argc, char** argv) {
     if (cmd == "clog-survival") return clogsim::clog_survival_command(args);
     if (cmd == "arch-finder") return clogsim::arch_finder_command(args);
     for (const char* py : {"analyze", "snapshot", "movie", "crosscheck"})
-      if (cmd == py) return clogsim::python_command(cmd, self_path(argv[0]), args);
+      if (cmd == py) return clogsim::python_command(cmd, self_path(argv0), args);
     if (cmd == "clog-statics")  // tools/py/clog_statics.py
-      return clogsim::python_command("clog_statics", self_path(argv[0]), args);
+      return clogsim::python_command("clog_statics", self_path(argv0), args);
     std::cerr << "clogsim: unknown command '" << cmd << "'\n\n" << kUsage;
     return 2;
   } catch (const clogsim::SettingsError& e) {
@@ -102,4 +100,23 @@ int main(int argc, char** argv) {
     std::cerr << "clogsim: error: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const int status = dispatch(argv[1], std::vector<std::string>(argv + 2, argv + argc), argv[0]);
+  // What went to standard output must have arrived: `clogsim config > my.ini` on a full disk
+  // left a cut file and status 0.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "clogsim: error: cannot write to the standard output: " << std::strerror(errno)
+              << "\n";
+    return status != 0 ? status : 1;
+  }
+  return status;
 }

@@ -44,6 +44,14 @@ void check_output_file(const std::filesystem::path& out) {
   const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
   if (fs::is_directory(out, ec))
     throw SettingsError("--out '" + out.string() + "' is a folder; give a file name");
+  // The file is replaced by a rename, which would put a regular file in place of a device or a
+  // pipe (as root, /dev/null itself): only a regular file is replaced.
+  const fs::file_status status = fs::symlink_status(out, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status))
+    throw SettingsError("--out '" + out.string() +
+                        "' exists and is not a regular file (a device, a pipe or a link), which "
+                        "the output would replace; give the name of a new or a regular file, or "
+                        "leave --out out to print to stdout");
   if (!fs::is_directory(parent, ec))
     throw SettingsError("--out '" + out.string() + "' cannot be written: the folder '" +
                         parent.string() + "' " +
@@ -82,7 +90,7 @@ int simulate_command(const std::vector<std::string>& args) {
   if (vm.count("engine")) config.registry.set("run.engine", vm["engine"].as<std::string>());
   for (const auto& s : sets) config.registry.set_assignment(s);
   // (after the registry, which names an unknown setting or a bad value first)
-  if (const auto ignored = scene_ignored_assignments(sets); !ignored.empty())
+  if (const auto ignored = non_engine_assignments(sets); !ignored.empty())
     throw SettingsError("--set " + ignored.front() +
                         " does nothing on a scene: its gravity, material, walls and disks come "
                         "from the scene file, and it runs no experiment; simulate takes box2d.*, "

@@ -116,6 +116,9 @@ TEST(BadInput, KicksFasterThanLight) {
 TEST(BadInput, Box2DTimeStepLongerThanTheKickPeriod) {
   expect_refused({"--engine", "box2d", "--set", "box2d.time_step=1"},
                  "box2d.time_step = 1 s is longer than experiment.kick_period = 0.1 s");
+  // The clog time too: at 1e-6 s one frozen state was found clogged 250226 times in a 0.5 s run.
+  expect_refused({"--engine", "box2d", "--set", "experiment.clog_time=1e-06"},
+                 "box2d.time_step = 0.001 s is longer than experiment.clog_time = 1e-06 s");
   // The step is Box2D's: it does not bound an EDMD run.
   EXPECT_EQ(refusal({"--set", "box2d.time_step=1", "--set", "experiment.n_disks=10", "--set",
                      "experiment.settle_time=0.1", "--chi", "0", "--duration", "0.1"},

@@ -168,6 +168,13 @@ TEST(ClogSurvival, RefusesWhatItCannotSetUp) {
   EXPECT_NE(refusal({dir.string(), "--arches", "0,0", "--out", out})
                 .find("--arches '0,0' names arch 0 more than once"),
             std::string::npos);
+  // Only the engines' settings: --set silo.width=0.5 put a clog of a 1 m silo into a 0.5 m one.
+  for (const std::string set :
+       {"silo.width=0.5", "material.friction=0.1", "experiment.n_disks=3", "run.seed=4"})
+    EXPECT_NE(refusal({dir.string(), "--set", set, "--out", out})
+                  .find("--set " + set + " would change the run whose clogs are replayed"),
+              std::string::npos)
+        << set;
   // A negative seed was taken as 2^64 - 2 (program_options' reading), as run.seed is not.
   EXPECT_NE(refusal({dir.string(), "--seed", "-2", "--out", out})
                 .find("--seed = '-2' is not a whole number in [0, 2^64)"),

@@ -3,6 +3,7 @@
 // floor agree with what its integrator and its contact skin predict; the output holds every key.
 #include <box2d/box2d.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <cmath>
@@ -363,6 +364,11 @@ TEST(SceneRefused, InvalidJsonAndUnreadableFiles) {
   EXPECT_REFUSED(refusal_of_text("{\"gravity\": [0, -9.8],\n \"disks\": [\n  {\"x\": 1,}]}"),
                  "s.json: invalid JSON: parse error at line 3, column");
   EXPECT_REFUSED(refusal_of_text(""), "s.json: invalid JSON:");
+  // Nesting far deeper than a scene's: refused as it is read (a value 1e5 levels deep, described
+  // in the refusal, overflowed the stack).
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_REFUSED(refusal_of_text(deep), "s.json: the JSON is nested more than 64 levels deep");
+  EXPECT_REFUSED(refusal_of_text("{\"gravity\": " + deep + "}"), "nested more than 64 levels");
   try {
     read_scene("/nonexistent/scene.json");
     ADD_FAILURE() << "read a missing file";
@@ -598,6 +604,23 @@ TEST(SceneCli, BadInputIsRefused) {
   const std::string file = scene_file("clogsim_scene_cli_f.json", floor_scene()).string();
   EXPECT_REFUSED(cli_refusal({in, "--until", "1", "--out", file + "/o.json"}),
                  "cannot be written: the folder '" + file + "' is not a folder");
+  // The output replaces a regular file only: run as root with --out /dev/null, the rename put a
+  // regular file in place of the device (found by a read-only audit). A pipe and a link stand in
+  // for it here, so that a regression cannot touch /dev.
+  const fs::path pipe = fs::temp_directory_path() / "clogsim_scene_cli_pipe";
+  const fs::path link = fs::temp_directory_path() / "clogsim_scene_cli_link";
+  fs::remove(pipe);
+  fs::remove(link);
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+  fs::create_symlink(file, link);
+  for (const fs::path& special : {pipe, link})
+    EXPECT_REFUSED(cli_refusal({in, "--until", "1", "--out", special.string()}),
+                   "exists and is not a regular file");
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(pipe)));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  fs::remove(pipe);
+  fs::remove(link);
+  EXPECT_EQ(cli_refusal({in, "--until", "1", "--out", file}), "ACCEPTED");  // a regular file
 }
 
 // A scene has its own gravity and material and runs no experiment: --set material.friction=0.2

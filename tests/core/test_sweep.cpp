@@ -578,6 +578,37 @@ TEST(Sweep, EtaFromTheRunningRealizations) {
   EXPECT_DOUBLE_EQ(eta_from_running({{100.0, 7.0}}, 0, 100.0), 0.0);  // about to finish
 }
 
+// What goes to standard output must arrive: `clogsim config > my.ini` on a full disk gave a cut
+// file and exit status 0 (found by a read-only audit). One check in main, for every command.
+TEST(Sweep, AFullStandardOutputIsAnError) {
+  if (::access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no /dev/full here";
+  const fs::path dir = scratch("full_stdout");
+  const fs::path log = dir / "stderr.txt";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"config"}, {"--help"}, {"sweep", "--help"}}) {
+    fs::remove(log);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int out = ::open("/dev/full", O_WRONLY),
+                err = ::open(log.c_str(), O_WRONLY | O_CREAT, 0644);
+      dup2(out, 1);
+      dup2(err, 2);
+      std::vector<std::string> all = {CLOGSIM_BIN};
+      all.insert(all.end(), args.begin(), args.end());
+      std::vector<char*> argv;
+      for (auto& a : all) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    const int status = wait_for(pid);
+    EXPECT_EQ(status, 1) << args[0];
+    EXPECT_NE(slurp(log).find("cannot write to the standard output"), std::string::npos)
+        << args[0] << ": " << slurp(log);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
   const fs::path dir = scratch("status");
   const fs::path ini = write(dir / "tiny.ini",
