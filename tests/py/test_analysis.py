@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tests of `clogsim analyze` and `clogsim crosscheck` (tools/py) on synthetic sweep folders
 with known numbers, written here: results.csv and run folders with egress.csv, arches.jsonl and
-summary.json.
+summary.json; and of `clogsim snapshot` and `clogsim movie` on bad input (DrawInputTest).
 
     python3 tests/py/test_analysis.py [unittest arguments, e.g. SurvivalTest]
 
@@ -296,6 +296,161 @@ class IniTest(unittest.TestCase):
                              {"sweep.out": "runs/a#2", "sweep.x": "3", "sweep.y": "4",
                               "sweep.z": "a;b", "edmd.tc": "1e-7"})
 
+    def test_a_line_that_is_no_setting_is_refused_naming_the_file_and_line(self):
+        # (read as the defaults, a damaged config.ini changed clog-statics' answers silently)
+        import trajectory
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "config.ini")
+            for text, line in (("garbage\n", 1), ("[run]\nengine = box2d\n= 3\n", 3),
+                               ("[run]\n[silo\n", 2)):
+                with open(path, "w", encoding="utf-8") as f:
+                    f.write(text)
+                with self.assertRaises(trajectory.TrajectoryError) as e:
+                    trajectory.read_ini(path)
+                self.assertIn(f"{path}:{line}: expected 'name = value'", str(e.exception))
+                with self.assertRaises(cd.DataError) as e:  # analyze, crosscheck
+                    cd.clog_time_of(tmp)
+                self.assertIn(f"{path}:{line}:", str(e.exception))
+
+
+SNAPSHOT = os.path.join(PY, "snapshot.py")
+MOVIE = os.path.join(PY, "movie.py")
+XYZ_HEADER = ('Lattice="1 0 0 0 6.36 0 0 0 0.13" Origin="-0.5 0 -0.065" pbc="F F F" '
+              "Properties=species:S:1:pos:R:3:id:I:1:radius:R:1:angle:R:1:velo:R:2:omega:R:1")
+
+
+def write_drawn_run(folder):
+    """A tiny Box2D run folder as `clogsim run --frames 0.5` writes it: 3 disks, frames at 0,
+    0.5 and 1 s, one exit, and one arch (disks 0 and 1) removed at t = 1 s."""
+    os.makedirs(folder, exist_ok=True)
+    disks = [{"id": 0, "x": -0.1, "y": 0.1, "radius": 0.065, "species": "original"},
+             {"id": 1, "x": 0.1, "y": 0.1, "radius": 0.065, "species": "original"},
+             {"id": 2, "x": 0.0, "y": 1.0, "radius": 0.065, "species": "original"}]
+    with open(os.path.join(folder, "config.ini"), "w") as f:
+        f.write("[run]\nengine = box2d\nframes = 0.5\n[experiment]\nn_disks = 3\n"
+                "mixing_ratio = 0\nclog_time = 5\n")
+    with open(os.path.join(folder, "summary.json"), "w") as f:
+        json.dump({"engine": "box2d", "r": 1.0, "chi": 0.0, "complete": True}, f)
+    with open(os.path.join(folder, "egress.csv"), "w") as f:
+        f.write("t,id,species\n0.7,2,original\n")
+    with open(os.path.join(folder, "arches.jsonl"), "w") as f:
+        f.write(json.dumps({"index": 0, "time": 1.0, "found": True, "n_added": 0,
+                            "disks": disks[:2], "all": disks}) + "\n")
+    with open(os.path.join(folder, "trajectory.xyz"), "w") as f:
+        for t in (0, 0.5, 1):
+            f.write(f"3\n{XYZ_HEADER} Time={t}\n")
+            for d in disks:
+                f.write(f"original {d['x']} {d['y']} 0 {d['id']} {d['radius']} 0 0 0 0\n")
+    return folder
+
+
+class DrawInputTest(unittest.TestCase):
+    """`clogsim snapshot` and `clogsim movie` (tools/py) on bad options and damaged run folders:
+    a one-line message and exit status 2, never a traceback, and nothing drawn (the PNG of a
+    NaN time was the frame at t = 0)."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.run = write_drawn_run(os.path.join(self.tmp.name, "run"))
+        self.png = os.path.join(self.tmp.name, "out.png")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def refused(self, script, *args, says):
+        res = run_tool(script, *args)
+        what = f"{os.path.basename(script)} {' '.join(args)}"
+        self.assertEqual(res.returncode, 2, what + ": " + res.stderr)
+        self.assertNotIn("Traceback", res.stderr, what)
+        self.assertIn(says, res.stderr, what)
+        self.assertFalse(os.path.exists(self.png), what)
+
+    def damage(self, name, data):
+        with open(os.path.join(self.run, name), "wb") as f:
+            f.write(data)
+
+    def test_the_run_folder_draws(self):
+        for script, args in ((SNAPSHOT, ["--time", "0.5"]), (SNAPSHOT, ["--arch", "1"]),
+                             (MOVIE, ["--from", "0.5"])):
+            res = run_tool(script, self.run, *args, "--out", self.png)
+            self.assertEqual(res.returncode, 0, res.stderr)
+            self.assertGreater(os.path.getsize(self.png), 1000)
+            os.remove(self.png)
+
+    def test_a_time_that_is_not_a_time_is_refused(self):
+        for t in ("nan", "-1"):
+            self.refused(SNAPSHOT, self.run, "--time", t, "--out", self.png,
+                         says=f"--time {t}: a time in seconds")
+
+    def test_a_ylim_that_cannot_be_drawn_is_refused(self):
+        for script, extra in ((SNAPSHOT, ["--time", "0.5"]), (MOVIE, ["--from", "0.5"])):
+            for y0, y1, says in (("1", "0", "the first end must be below the second"),
+                                 ("0", "0", "the first end must be below the second"),
+                                 ("nan", "1", "both ends must be finite"),
+                                 ("100", "200", "shows none of the silo")):
+                self.refused(script, self.run, *extra, "--ylim", y0, y1, "--out", self.png,
+                             says=f"--ylim {y0} {y1}: " + says)
+        # too tall a still (480x444535 pixels), too wide a movie frame (the range too short)
+        self.refused(SNAPSHOT, self.run, "--time", "0.5", "--ylim", "0", "1000", "--out",
+                     self.png, says="more than 16384 a side")
+        self.refused(MOVIE, self.run, "--from", "0.5", "--ylim", "0", "0.001", "--out",
+                     self.png, says="more than 16384 a side")
+
+    def test_movie_options_out_of_range_are_refused_before_any_frame(self):
+        mp4 = os.path.join(self.tmp.name, "out.mp4")
+        for option, value, says in (("--fps", "nan", "--fps nan"), ("--fps", "inf", "--fps inf"),
+                                    ("--fps", "1e-9", "--fps 1e-09"), ("--crf", "100", "0 to 51"),
+                                    ("--crf", "-1", "0 to 51"), ("--height", "100000", "16384")):
+            self.refused(MOVIE, self.run, option, value, "--out", mp4, says=says)
+            self.assertFalse(os.path.exists(mp4))
+
+    def test_damaged_files_of_the_run_are_refused_naming_them(self):
+        import trajectory
+        good = {}
+        for name in ("summary.json", "trajectory.xyz", "config.ini", "arches.jsonl"):
+            with open(os.path.join(self.run, name), "rb") as f:
+                good[name] = f.read()
+        elf = b"\x7fELF\x02\x01\x01\x00" + bytes(range(256))
+        arch = json.loads(good["arches.jsonl"])
+        cases = [("summary.json", good["summary.json"][:20], "summary.json: not JSON"),
+                 ("trajectory.xyz", elf, "trajectory.xyz: not a text file"),
+                 ("config.ini", elf, "config.ini: not a text file"),
+                 ("config.ini", b"garbage\n", "config.ini:1: expected 'name = value'")]
+        for key, value in (("time", None), ("disks", [dict(arch["disks"][0], id=3.7)])):
+            rec = {k: v for k, v in arch.items() if k != key or value is not None}
+            if value is not None:
+                rec[key] = value
+            cases.append(("arches.jsonl", (json.dumps(rec) + "\n").encode(),
+                          "arches.jsonl, line 1: "))
+        for name, data, says in cases:
+            self.damage(name, data)
+            for script, extra in ((SNAPSHOT, ["--time", "0.5"]), (SNAPSHOT, ["--arch", "1"]),
+                                  (MOVIE, ["--from", "0.5"])):
+                self.refused(script, self.run, *extra, "--out", self.png,
+                             says=os.path.join(self.run, says))
+            with self.assertRaises(trajectory.TrajectoryError):
+                trajectory.load_run(self.run)
+            self.damage(name, good[name])
+
+    def test_a_run_without_egress_shows_its_exits_as_unknown(self):
+        # (it showed "exits: 0 original, 0 added" and "Q~ = 0.00 /s", the look of a clog)
+        import draw
+        import movie
+        import trajectory
+        os.remove(os.path.join(self.run, "egress.csv"))
+        run = trajectory.load_run(self.run)
+        self.assertFalse(run.exits_known)
+        fig = draw.new_figure(400, 600)
+        panel = movie.Panel(fig, run, (0, 0, 300, 400), (400, 600), 118,
+                            draw.default_ylim(draw.Silo.from_config(run.config)))
+        panel.update(run.frames[-1])
+        self.assertEqual(panel.counts.get_text(), "exits: unknown (no egress.csv)")
+        self.assertTrue(panel.rate.get_text().startswith("Q~ = ?"), panel.rate.get_text())
+        res = run_tool(MOVIE, self.run, "--from", "1", "--out", self.png)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn("has no egress.csv: its exits and Q~ are shown as unknown", res.stderr)
+        self.assertTrue(trajectory.load_run(write_drawn_run(self.run)).exits_known)
+
 
 class AnalyzeTest(unittest.TestCase):
     def setUp(self):
@@ -415,6 +570,57 @@ class AnalyzeTest(unittest.TestCase):
                 else:
                     self.assertIn("**Q_P = 1.6000 /s**", report)
                 self.assertEqual(len(os.listdir(os.path.join(d, "figures"))), 8)
+
+    def test_pure_runs_that_never_flowed_are_named_as_such(self):
+        # (the report said "No pure-system runs" above a table that listed them)
+        rows = [dict(row, Q=0.0, Q_tilde=0.0) if row["chi"] == 0 else row
+                for row in make_sweep(self.dir)]
+        write_results(self.dir, rows)
+        res = run_tool(ANALYZE, self.dir)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        with open(os.path.join(self.dir, "report.md")) as f:
+            report = f.read()
+        self.assertIn("Q_P = 0 /s, the median Q of the 3 pure-system runs (chi = 0); ratios are "
+                      "not given.", report)
+        self.assertNotIn("No pure-system runs", report)
+
+    def test_a_damaged_results_csv_or_summary_is_refused_naming_it(self):
+        path = os.path.join(self.dir, "results.csv")
+        with open(path, "rb") as f:
+            whole = f.read()
+        second = whole.index(b"\n", whole.index(b"\n") + 1) + 1  # the start of line 3
+        for data, says in ((b"\x7fELF\x02\x01\x01\x00" + bytes(range(256)),
+                            f"{path}: not a text file"),
+                           (whole[:second + 20], f"{path}, line 3: no end of line"),
+                           (whole[:-3], f"{path}, line 10: no end of line"),  # in its last field
+                           (whole[:second - 30] + whole[second - 2:second],
+                            f"{path}, line 2: 4 fields where the header has 13")):
+            with open(path, "wb") as f:
+                f.write(data)
+            res = run_tool(ANALYZE, self.dir)
+            self.assertEqual(res.returncode, 2, res.stderr)
+            self.assertIn(says, res.stderr)
+            self.assertNotIn("Traceback", res.stderr)
+        with open(path, "wb") as f:
+            f.write(whole)
+        summary = os.path.join(self.dir, "runs", "box2d_r0.4_chi0.4_1", "summary.json")
+        with open(summary, "r+") as f:
+            f.truncate(30)
+        res = run_tool(ANALYZE, self.dir)
+        self.assertEqual(res.returncode, 2, res.stderr)
+        self.assertIn(f"{summary}: not JSON", res.stderr)
+
+    def test_survival_panels_out_of_range_are_refused(self):
+        # (r = nan or chi = 7 picked the nearest r or chi all the same, under that caption)
+        for args in (["--survival-r", "nan"], ["--survival-r", "-5"], ["--survival-r", "0"],
+                     ["--survival-r", "1.5"], ["--chi", "7"], ["--chi", "nan"], ["--chi", "1"],
+                     ["--survival-chi", "0,7"], ["--survival-chi", "0,nan"]):
+            res = run_tool(ANALYZE, self.dir, *args)
+            self.assertEqual(res.returncode, 2, args)
+            self.assertIn(args[0] + " ", res.stderr)
+            self.assertFalse(os.path.exists(os.path.join(self.dir, "report.md")), args)
+        self.assertEqual(run_tool(ANALYZE, self.dir, "--survival-r", "1", "--chi", "0")
+                         .returncode, 0)
 
     def test_a_run_without_arches_adds_nothing_to_the_added_disks_per_arch(self):
         # clogsim leaves added_per_arch empty (0 / 0) for a run that removed no arch; with its
@@ -708,6 +914,51 @@ class CrosscheckTest(unittest.TestCase):
         res = run_tool(CROSSCHECK, *(args[:5] + ["4"] + args[6:]), env={"CLOGSIM_BIN": fake})
         self.assertEqual(res.returncode, 2)
         self.assertIn("exists with other settings", res.stderr)
+
+    def test_settings_the_sweep_refuses_leave_no_crosscheck_ini(self):
+        # A stand-in for clogsim that checks as the sweep does, before it writes anything, then
+        # claims the folder (sweep.ini) and writes a finished sweep. The refused command used to
+        # leave its crosscheck.ini, and the corrected one was refused as "other settings".
+        fake = os.path.join(self.dir, "checking-clogsim")
+        with open(fake, "w") as f:
+            f.write(textwrap.dedent(f"""\
+                #!{sys.executable}
+                import os, shutil, sys
+                sys.path.insert(0, {HERE!r})
+                import test_analysis as t
+                config, out = sys.argv[2], sys.argv[sys.argv.index("--out") + 1]
+                if "= abc" in open(config).read():
+                    sys.stderr.write("clogsim: experiment.n_disks = abc is not a whole number")
+                    sys.exit(2)
+                shutil.copy(config, os.path.join(out, "sweep.ini"))
+                t.write_results(out, t.make_sweep(out, "box2d") + t.make_sweep(out, "edmd"))
+                """))
+        os.chmod(fake, 0o755)
+        out = os.path.join(self.dir, "xc")
+        args = ["--r", "0.4", "--chi", "0,0.4", "--realizations", "3", "--out", out]
+        for folder_there in (False, True):
+            if folder_there:
+                os.makedirs(out)
+            res = run_tool(CROSSCHECK, *args, "--set", "experiment.n_disks=abc",
+                           env={"CLOGSIM_BIN": fake})
+            self.assertEqual(res.returncode, 2, res.stderr)
+            self.assertIn("refused its settings", res.stderr)
+            self.assertFalse(os.path.exists(os.path.join(out, crosscheck.CONFIG_NAME)))
+            self.assertEqual(os.path.isdir(out), folder_there)  # a folder it made is removed
+        res = run_tool(CROSSCHECK, *args, "--set", "experiment.n_disks=30",
+                       env={"CLOGSIM_BIN": fake})
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(out, crosscheck.CONFIG_NAME)))
+        # Once the sweep has accepted it, the folder's settings hold.
+        res = run_tool(CROSSCHECK, *args, "--set", "experiment.n_disks=40",
+                       env={"CLOGSIM_BIN": fake})
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("exists with other settings", res.stderr)
+        # Without CLOGSIM_BIN nothing is written either.
+        res = run_tool(CROSSCHECK, *args[:-1], os.path.join(self.dir, "z"),
+                       env={"CLOGSIM_BIN": ""})
+        self.assertEqual(res.returncode, 2)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "z")))
 
     def test_a_failing_sweep_passes_its_status_on(self):
         fake = os.path.join(self.dir, "failing")

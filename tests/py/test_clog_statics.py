@@ -262,6 +262,66 @@ class ClogRecordTest(unittest.TestCase):
                       out.getvalue())
         self.assertIn("1 of them with velocities", out.getvalue())
 
+    def main(self, *args):
+        """(exit status, stdout, stderr) of clog_statics.main on these arguments."""
+        out, err, argv = io.StringIO(), io.StringIO(), sys.argv
+        sys.argv = ["clog_statics.py", *args]
+        try:
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                try:
+                    cst.main()
+                    status = 0
+                except SystemExit as e:
+                    status = e.code
+        finally:
+            sys.argv = argv
+        return status, out.getvalue(), err.getvalue()
+
+    def test_main_refuses_a_gap_that_is_no_fraction_and_a_csv_it_cannot_write(self):
+        # A NaN or negative gap found no contact (every arch unbalanced, exit status 0); a --csv
+        # into a missing folder failed with a traceback after the table was printed.
+        self.squeeze()
+        self.assertEqual(self.main(self.dir)[0], 0)
+        for gap in ("nan", "-1", "2"):
+            status, out, err = self.main(self.dir, "--gap", gap)
+            self.assertEqual(status, 2, gap)
+            self.assertEqual(out, "", gap)
+            self.assertIn(f"--gap {gap}: a fraction of the smaller radius", err)
+        missing = os.path.join(self.dir, "nowhere", "x.csv")
+        status, out, err = self.main(self.dir, "--csv", missing)
+        self.assertEqual((status, out), (2, ""))
+        self.assertIn(f"--csv {missing}: the folder", err)
+        self.assertNotIn("Traceback", err)
+
+    def test_a_damaged_config_or_record_is_refused_naming_it(self):
+        # A config.ini of one line 'garbage' was read as the defaults (another silo, another
+        # friction: other answers, exit status 0); a record without "all" was a KeyError.
+        self.squeeze()
+        path = os.path.join(self.dir, "arches.jsonl")
+        with open(path) as f:
+            rec = json.load(f)
+        with open(os.path.join(self.dir, "config.ini"), "w") as f:
+            f.write("garbage\n")
+        status, out, err = self.main(self.dir)
+        self.assertEqual((status, out), (2, ""))
+        self.assertIn(os.path.join(self.dir, "config.ini") + ":1: expected 'name = value'", err)
+        with open(os.path.join(self.dir, "config.ini"), "w") as f:  # (setUp's again)
+            f.write("[silo]\naperture_half_width = 0.05\n[material]\nfriction = 0.5\n")
+        bad_id = dict(rec, all=[dict(rec["all"][0], id=3.7)] + rec["all"][1:])
+        for record, says in (({k: v for k, v in rec.items() if k != "all"}, 'no "all" list'),
+                             (dict(rec, all=[]), 'the "all" list of the clogged state is empty'),
+                             (dict(rec, all=5), '"all" is not a list'),
+                             (bad_id, '"all"[0]: the id 3.7 is not a whole number'),
+                             ({k: v for k, v in rec.items() if k != "time"}, '"time" = None')):
+            with open(path, "w") as f:
+                f.write(json.dumps(rec) + "\n" + json.dumps(record) + "\n")
+            with self.assertRaises(clogsim_data.DataError) as e:
+                cst.clog_rows(self.dir, 1e-6, 1e-4)
+            self.assertIn(f"{path}, line 2: {says}", str(e.exception))
+            status, out, err = self.main(self.dir)
+            self.assertEqual(status, 2, says)
+            self.assertIn(f"{path}, line 2: {says}", err)
+
     def test_box2d_walls_have_their_skin_and_its_disks_all_count_at_rest(self):
         skin = 0.01
         with open(os.path.join(self.dir, "config.ini"), "w") as f:
@@ -289,8 +349,9 @@ class ClogRecordTest(unittest.TestCase):
         self.assertEqual(len(cst.clog_rows(self.dir, 1e-6, 1e-4)), 1)
         with open(path, "w") as f:
             f.write(line[:40] + "\n" + line)
-        with self.assertRaises(SystemExit):
+        with self.assertRaises(clogsim_data.DataError) as e:  # (main: exit status 2)
             cst.clog_rows(self.dir, 1e-6, 1e-4)
+        self.assertIn(path + ", line 1: not a JSON record", str(e.exception))
 
     def test_a_record_without_velocities_takes_every_disk_at_rest(self):
         self.rows(arch=[0])

@@ -19,7 +19,8 @@ Reads DIR/results.csv and the run folders DIR/runs/*/ (egress.csv, arches.jsonl)
               without added disks in mixed systems, and for the pure system.
 
 Q_P is the median Q of the engine's pure-system runs (chi = 0, any r). Without them the flow
-rates are shown in s^-1, not scaled. Exit status 2 for a missing DIR or no results.
+rates are shown in s^-1, not scaled. Exit status 2 for a missing DIR or no results, a damaged
+results.csv or run file (named, with its line), or a survival panel's r or chi out of range.
 """
 
 from __future__ import annotations
@@ -106,6 +107,18 @@ class Analysis:
         qp, _, n = cd.q_pure(self.runs, engine)
         return (qp, True) if n and math.isfinite(qp) and qp > 0 else (1.0, False)
 
+    def unscaled_reason(self, engine):
+        """Why the flow rates of `engine` are not divided by Q_P (None if they are): no pure run,
+        or pure runs whose median Q is 0 (the pure system clogged for good) or unknown."""
+        qp, _, n = cd.q_pure(self.runs, engine)
+        if not n:
+            return "no pure-system runs (chi = 0): Q_P is unknown"
+        if math.isfinite(qp) and qp > 0:
+            return None
+        if not math.isfinite(qp):
+            return f"none of the {n} pure-system runs (chi = 0) has a Q: Q_P is unknown"
+        return f"Q_P = {cd.fmt_g(qp)} /s, the median Q of the {n} pure-system runs (chi = 0)"
+
     def mixed_grid(self, engine):
         mixed = [x for x in self.engine_runs(engine) if not x.pure]
         return sorted({x.r for x in mixed}), sorted({x.chi for x in mixed})
@@ -172,7 +185,7 @@ class Analysis:
             if handles:
                 ax.legend(handles=handles, loc="best", frameon=False)
         note = (rf"$Q_P = {qp:.3f}$ s$^{{-1}}$ (median over {len(pure)} pure runs)" if scaled
-                else "no pure-system runs: not scaled")
+                else f"not scaled: {self.unscaled_reason(engine)}")
         fig.suptitle(f"{engine}: flow rates vs size ratio; {note}", fontsize=10)
         fig.tight_layout()
         self.written += cd.save_figure(fig, self.figures_dir, f"{engine}_flow")
@@ -346,13 +359,14 @@ class Analysis:
     def engine_report(self, engine):
         runs = self.engine_runs(engine)
         qp, (p25, p50, p75), n_pure = cd.q_pure(self.runs, engine)
-        scaled = n_pure > 0 and math.isfinite(qp) and qp > 0
+        why = self.unscaled_reason(engine)
+        scaled = why is None
         out = [f"## Engine `{engine}`", ""]
         if scaled:
             out += [f"Pure system (chi = 0, {n_pure} realizations): **Q_P = {cd.fmt(qp)} /s** "
                     f"(quartiles {cd.fmt(p25)}, {cd.fmt(p75)}; the paper: 1.57 /s).", ""]
         else:
-            out += ["No pure-system runs (chi = 0): Q_P is unknown, ratios are not given.", ""]
+            out += [f"{why[0].upper() + why[1:]}; ratios are not given.", ""]
         out += ["### Flow rates and arches", "",
                 "Per (r, chi), over realizations: medians and quartiles (25 %, 75 %) of Q and "
                 "Q_tilde [1/s], their medians divided by Q_P, N_arch (arches removed per run) "
@@ -489,6 +503,13 @@ def parse_args(argv):
         args.survival_chi = cd.parse_float_list(args.survival_chi, "--survival-chi")
     except ValueError as e:
         p.error(str(e))
+    # The ranges of experiment.size_ratio and experiment.mixing_ratio: outside them (or NaN) the
+    # nearest r or chi of the sweep was picked all the same, under a caption naming the nonsense.
+    if not 0 < args.survival_r <= 1:
+        p.error(f"--survival-r {args.survival_r:g}: a size ratio in (0, 1]")
+    for name, chis in (("--chi", [args.chi]), ("--survival-chi", args.survival_chi)):
+        if bad := [c for c in chis if not 0 <= c < 1]:
+            p.error(f"{name} {cd.fmt_g(bad[0])}: a mixing ratio in [0, 1)")
     return args
 
 

@@ -37,6 +37,10 @@ One line per clog: its time, the moving disks, the disks at rest with and withou
 many need a residual (and the sum of all residuals in units of one large disk's weight), how
 many of the arch's disks move and how many need a residual, and the largest residual of an arch
 disk (over its weight) by the second and the third problem.
+
+Exit status 2 for bad input: a --gap outside [0, 1], a --csv that cannot be written, a run file
+that cannot be read (a config.ini line that is not name = value, a record of arches.jsonl
+without its time or its disks).
 """
 import argparse
 import csv
@@ -54,6 +58,7 @@ from scipy.optimize import linprog  # noqa: E402
 from scipy.sparse import lil_matrix, vstack  # noqa: E402
 
 from pile_statics import balance_rows, contacts, run_setup  # noqa: E402
+from trajectory import TrajectoryError  # noqa: E402  (a config.ini that cannot be read)
 
 UNBALANCED = 1e-5  # residual / own weight above which a disk cannot stand
 # HiGHS's feasibility tolerances (default 1e-7), in units of the largest weight: tight enough
@@ -132,13 +137,21 @@ def at_rest_test(engine, rest_speed):
     return test
 
 
+def clog_record_problem(rec):
+    """What keeps an arches.jsonl record from being weighed, or None: besides what a drawing
+    needs (the time, the arch's disks), every disk of the clogged state ("all")."""
+    why = (clogsim_data.arch_record_problem(rec) or
+           clogsim_data.disks_problem(rec, "all", required=True))
+    if not why and not rec["all"]:
+        why = 'the "all" list of the clogged state is empty'
+    return why
+
+
 def read_records(path):
     """The records of arches.jsonl (clogsim_data.read_jsonl): an unfinished last line is left out
-    and said; any other line that is not JSON ends the program, naming it."""
-    try:
-        records, cut_short = clogsim_data.read_jsonl(path)
-    except clogsim_data.DataError as e:
-        raise SystemExit(f"clog_statics: {e}")
+    and said; any other line that is not JSON, or a record without what clog_record_problem
+    asks for, raises DataError naming it."""
+    records, cut_short = clogsim_data.read_jsonl(path, clog_record_problem)
     if cut_short:
         print(f"clog_statics: {path}: its last line is cut short: left out", file=sys.stderr)
     return records
@@ -205,21 +218,23 @@ def clog_rows(run, gap, rho, rest_speed=None):
     return rows
 
 
-def main():
-    ap = argparse.ArgumentParser(prog="clogsim clog-statics", description=__doc__,
-                                 formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("runs", nargs="+", help="run folders with arches.jsonl and config.ini")
-    ap.add_argument("--gap", type=float, default=1e-6,
-                    help="contact: gap below this fraction of the smaller radius (default 1e-6, "
-                         "edmd.contact_gap)")
-    ap.add_argument("--rho", type=float, default=1e-4,
-                    help="rolling resistance allowed in each torque balance (default 1e-4, "
-                         "tan(edmd.support_angle))")
-    ap.add_argument("--rest-speed", type=float,
-                    help="a disk is at rest when its speed and rim speed are at most this [m/s] "
-                         "(default: exactly 0 on edmd, every disk on box2d)")
-    ap.add_argument("--csv", help="also write every row to this CSV file")
-    a = ap.parse_args()
+def option_problem(a):
+    """Why --gap or --csv cannot be used, or None: checked before any clog is weighed (a NaN or
+    negative gap found no contact and every arch unbalanced; a --csv into a missing folder
+    failed after the table was printed)."""
+    from draw import output_problem
+    if not 0 <= a.gap <= 1:  # (NaN fails this too)
+        return f"--gap {a.gap:g}: a fraction of the smaller radius, from 0 to 1"
+    if a.csv and (problem := output_problem(a.csv)):
+        return f"--csv {a.csv}: {problem}"
+    return None
+
+
+def report(a):
+    """The table and the counts of main, for the parsed arguments `a`; DataError or
+    TrajectoryError (a sentence) for bad input."""
+    if problem := option_problem(a):
+        raise clogsim_data.DataError(problem)
     rows, read = [], 0
     for run in a.runs:
         if not os.path.isfile(os.path.join(run, "arches.jsonl")):
@@ -228,7 +243,7 @@ def main():
         rows += clog_rows(run, a.gap, a.rho, a.rest_speed)
         read += 1
     if read == 0:
-        sys.exit("clog_statics: none of the runs has an arches.jsonl")
+        raise clogsim_data.DataError("none of the runs has an arches.jsonl")
     rest = "default" if a.rest_speed is None else f"{a.rest_speed:g} m/s"
     print(f"gap {a.gap:g} of the smaller radius, rolling resistance {a.rho:g}, rest speed {rest}; "
           f"'unbalanced': disks in contact needing a residual above {UNBALANCED:g} of their weight")
@@ -255,10 +270,35 @@ def main():
           f"{sum(1 for r in found if r['velocities'])} of them with velocities"
           + (f"; {FALLBACKS[0]} problems solved only by a fallback solver" if FALLBACKS[0] else ""))
     if a.csv:
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["run"])
-            w.writeheader()
-            w.writerows(rows)
+        try:
+            with open(a.csv, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["run"])
+                w.writeheader()
+                w.writerows(rows)
+        except OSError as e:  # (checked before; this is a race or a full disk)
+            raise clogsim_data.DataError(f"--csv {a.csv}: cannot be written ({e.strerror})")
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="clogsim clog-statics", description=__doc__,
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("runs", nargs="+", help="run folders with arches.jsonl and config.ini")
+    ap.add_argument("--gap", type=float, default=1e-6,
+                    help="contact: gap below this fraction of the smaller radius (default 1e-6, "
+                         "edmd.contact_gap)")
+    ap.add_argument("--rho", type=float, default=1e-4,
+                    help="rolling resistance allowed in each torque balance (default 1e-4, "
+                         "tan(edmd.support_angle))")
+    ap.add_argument("--rest-speed", type=float,
+                    help="a disk is at rest when its speed and rim speed are at most this [m/s] "
+                         "(default: exactly 0 on edmd, every disk on box2d)")
+    ap.add_argument("--csv", help="also write every row to this CSV file")
+    a = ap.parse_args()
+    try:
+        report(a)
+    except (clogsim_data.DataError, TrajectoryError) as e:
+        sys.stderr.write(f"clog_statics: {e}\n")
+        sys.exit(2)
 
 
 if __name__ == "__main__":

@@ -33,6 +33,7 @@ Definitions used throughout:
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import os
@@ -198,17 +199,31 @@ def load_sweep(directory: str) -> list[Run]:
     path = os.path.join(directory, "results.csv")
     if not os.path.isfile(path):
         raise DataError(f"{directory}: no results.csv (is it a `clogsim sweep` output folder?)")
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
+    from trajectory import read_text
+    text = read_text(path, DataError, newline="")
+    # clogsim writes results.csv whole (a rename), each row with its end of line: a row without
+    # one, or shorter or longer than the header, is a file cut short or damaged, not an older
+    # table (whose header is as short as its rows).
+    if text and not text.endswith(("\n", "\r")):
+        raise DataError(f"{path}, line {len(text.splitlines())}: no end of line (the file is "
+                        "cut short)")
+    reader = csv.DictReader(io.StringIO(text, newline=""))
+    try:
         columns = reader.fieldnames or []
         lacking = [c for c in ("engine", "r", "chi", "realization", "Q", "Q_tilde")
                    if c not in columns]
         if lacking:
             raise DataError(f"{path}: missing column(s) {', '.join(lacking)}")
-        rows = list(reader)
+        rows = [(reader.line_num, row) for row in reader]
+    except csv.Error as e:
+        raise DataError(f"{path}, line {reader.line_num}: {e}") from None
     folders = index_run_folders(os.path.join(directory, "runs"))
     runs = []
-    for n, row in enumerate(rows, start=2):
+    for n, row in rows:
+        width = sum(v is not None for k, v in row.items() if k is not None) + len(row.get(None, []))
+        if width != len(columns):
+            raise DataError(f"{path}, line {n}: {width} fields where the header has "
+                            f"{len(columns)} (the file is cut short or damaged)")
         values = {}
         try:
             for c in RESULT_COLUMNS:
@@ -264,7 +279,7 @@ def clog_time_of(folder: str) -> float:
     """experiment.clog_time [s] of a run (its config.ini; the paper's 5 s if it has none)."""
     from trajectory import read_ini
     path = os.path.join(folder, "config.ini")
-    config = read_ini(path) if os.path.isfile(path) else {}
+    config = read_ini(path, DataError) if os.path.isfile(path) else {}
     return float(config.get("experiment.clog_time", 5.0))
 
 
@@ -326,12 +341,13 @@ def flowing_rate(folder: str) -> float:
     return len(short) / sum(short) if short and sum(short) > 0 else math.nan
 
 
-def read_jsonl(path: str):
+def read_jsonl(path: str, problem=None):
     """The records (JSON objects) of a JSON-lines file (arches.jsonl) and whether its last line
     was cut short. Only an unfinished last line (no newline after it: a run killed mid-write) is
-    left out; any other line that is not a JSON object raises DataError naming it."""
-    with open(path) as f:
-        lines = f.read().split("\n")
+    left out; any other line that is not a JSON object, or a record in which problem(record)
+    finds something wrong (a sentence, None if nothing), raises DataError naming the line."""
+    from trajectory import read_text
+    lines = read_text(path, DataError).split("\n")
     records, cut_short = [], False
     for n, line in enumerate(lines, start=1):
         if not line.strip():
@@ -345,8 +361,46 @@ def read_jsonl(path: str):
             continue
         if not isinstance(record, dict):
             raise DataError(f"{path}, line {n}: not a JSON object")
+        if problem and (why := problem(record)):
+            raise DataError(f"{path}, line {n}: {why}")
         records.append(record)
     return records, cut_short
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def disks_problem(record: dict, key: str, required: bool = False):
+    """What is wrong with the list of disks record[key] of an arches.jsonl record ("disks", the
+    arch; "all", every disk): each must be an object with an integer id >= 0 and finite x, y
+    and radius > 0 (as clogsim writes them). None if nothing is (or if the key is absent and not
+    required)."""
+    if key not in record:
+        return f'no "{key}" list' if required else None
+    disks = record[key]
+    if not isinstance(disks, list):
+        return f'"{key}" is not a list'
+    for k, d in enumerate(disks):
+        if not isinstance(d, dict):
+            return f'"{key}"[{k}] is not a JSON object'
+        i = d.get("id")
+        if not isinstance(i, int) or isinstance(i, bool) or i < 0:
+            return f'"{key}"[{k}]: the id {i!r} is not a whole number >= 0'
+        for c in ("x", "y", "radius"):
+            if not _is_number(d.get(c)):
+                return f'"{key}"[{k}] (disk {i}): {c} = {d.get(c)!r} is not a finite number'
+        if d["radius"] <= 0:
+            return f'"{key}"[{k}] (disk {i}): radius = {d["radius"]!r} is not positive'
+    return None
+
+
+def arch_record_problem(record: dict):
+    """What keeps an arches.jsonl record from being drawn (snapshot, movie): it needs the time of
+    the removal and, if it has one, a readable list of the arch's disks. None if nothing."""
+    if not _is_number(record.get("time")):
+        return f'"time" = {record.get("time")!r} is not a finite number of seconds'
+    return disks_problem(record, "disks")
 
 
 def read_arches(folder: str) -> list:
@@ -360,11 +414,15 @@ def read_arches(folder: str) -> list:
 
 
 def read_summary(folder: str) -> dict:
+    """summary.json of a run ({} without it); DataError naming it if it is not a JSON object."""
+    from trajectory import read_json
     path = os.path.join(folder, "summary.json")
     if not folder or not os.path.isfile(path):
         return {}
-    with open(path) as f:
-        return json.load(f)
+    summary = read_json(path, DataError)
+    if not isinstance(summary, dict):
+        raise DataError(f"{path}: not a JSON object")
+    return summary
 
 
 # ----------------------------------------------------------------------------------- statistics

@@ -9,7 +9,7 @@
    mixing_ratios, realizations, base_seed; [run] duration; every --set as [section] key =
    value) and runs `$CLOGSIM_BIN sweep DIR/crosscheck.ini --out DIR --jobs N`. The sweep is
    resumable: running the same command again finishes what is missing. A DIR that holds a
-   crosscheck.ini with other settings is refused.
+   crosscheck.ini with other settings is refused; one the sweep refused is not kept.
 2. Writes DIR/crosscheck.md and DIR/figures/crosscheck_survival.{png,svg}: for each
    configuration (r, chi), for each engine the median Q_tilde with a percentile-bootstrap 95 %
    interval (10000 resamples, numpy default_rng seeded with 20120815), the Mann-Whitney U test
@@ -117,10 +117,39 @@ def write_config(out_dir: str, text: str) -> str:
     return path
 
 
-def run_sweep(config: str, out_dir: str, jobs: int) -> int:
+def sweep_once_accepted(out_dir: str, text: str, jobs: int) -> int:
+    """Runs the sweep of config `text` into out_dir; its status. Only clogsim can check the
+    settings (the --set values), and the sweep checks the whole config before it writes anything
+    (DIR/sweep.ini first). So a crosscheck.ini new to out_dir stands only once the sweep has
+    accepted it: one the sweep refused (status 2, no sweep.ini) or could not be started for is
+    removed, with out_dir if this call made it, so that the corrected command is not refused as
+    "other settings"."""
+    binary = clogsim_binary()
+    path = os.path.join(out_dir, CONFIG_NAME)
+    made_dir, fresh = not os.path.exists(out_dir), not os.path.exists(path)
+    accepted = False
+    try:
+        status = run_sweep(binary, write_config(out_dir, text), out_dir, jobs)
+        accepted = status != 2 or os.path.exists(os.path.join(out_dir, "sweep.ini"))
+        return status
+    finally:
+        if fresh and not accepted and os.path.exists(path):
+            os.remove(path)
+            if made_dir:
+                try:
+                    os.rmdir(out_dir)
+                except OSError:  # (not empty: something else is there now)
+                    pass
+
+
+def clogsim_binary() -> str:
     binary = os.environ.get("CLOGSIM_BIN")
     if not binary:
         raise UsageError("CLOGSIM_BIN is not set: run this as `clogsim crosscheck ...`")
+    return binary
+
+
+def run_sweep(binary: str, config: str, out_dir: str, jobs: int) -> int:
     cmd = [binary, "sweep", config, "--out", out_dir, "--jobs", str(jobs)]
     print("clogsim crosscheck: " + " ".join(cmd), flush=True)
     try:
@@ -581,8 +610,7 @@ def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
         if not args.report_only:
-            config = write_config(args.out, sweep_config(args))
-            status = run_sweep(config, args.out, args.jobs)
+            status = sweep_once_accepted(args.out, sweep_config(args), args.jobs)
             if status != 0:
                 hint = ("the sweep refused its settings (see above)" if status == 2 else
                         "run the same command again to resume")

@@ -212,7 +212,7 @@ class DiskLayer:
 def setup_axes(ax, silo: Silo, ylim=None, margin=0.04):
     """Equal aspect, no ticks, the silo's box (or `ylim`) in view."""
     w = 0.5 * silo.width
-    y0, y1 = ylim if ylim else (-0.25, silo.total_height + 0.02)
+    y0, y1 = ylim if ylim else default_ylim(silo)
     ax.set_xlim(-w - margin, w + margin)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
@@ -273,6 +273,38 @@ def output_problem(path: str):
                                             else "does not exist")
     if not os.access(folder, os.W_OK):
         return f"the folder '{folder}' is not writable"
+    return None
+
+
+# [px] the largest side of an image drawn here: libx264 encodes no frame wider or taller (and
+# matplotlib's Agg draws none beyond 2^16), so a larger one is refused before it is drawn.
+MAX_SIDE = 16384
+
+
+def default_ylim(silo: Silo):
+    """The vertical range [m] that shows the whole silo, and the exit just below it."""
+    return (-0.25, silo.total_height + 0.02)
+
+
+def ylim_problem(ylim, silo: Silo):
+    """Why --ylim Y0 Y1 cannot be shown (not finite, not increasing, or none of the silo in it),
+    or None."""
+    y0, y1 = ylim
+    if not (math.isfinite(y0) and math.isfinite(y1)):
+        return "both ends must be finite numbers [m]"
+    if not y0 < y1:
+        return "the first end must be below the second"
+    lo, hi = default_ylim(silo)
+    if y1 <= lo or y0 >= hi:
+        return f"shows none of the silo, which spans y = {lo:g} .. {hi:g} m"
+    return None
+
+
+def size_problem(width_px: float, height_px: float):
+    """Why an image of this size is not drawn (larger than MAX_SIDE a side), or None."""
+    if width_px > MAX_SIDE or height_px > MAX_SIDE:
+        return (f"the image would be {math.ceil(width_px)}x{math.ceil(height_px)} pixels, "
+                f"more than {MAX_SIDE} a side")
     return None
 
 

@@ -16,9 +16,9 @@ ffmpeg (libx264, yuv420p, even pixel sizes). Progress (frame k/n, ETA) goes to s
 With --out FILE.png the one frame at --from T is written as a PNG instead (no ffmpeg): a still
 of the same layout.
 
-Exit status 2 for bad input: a missing run folder, a run without trajectory or frames, --from
-after --to, a range outside the frames, runs with different frame intervals; 1 if ffmpeg is
-missing or fails.
+Exit status 2 for bad input: a missing run folder, a run without trajectory or frames, a
+damaged file of a run, --from after --to, a range outside the frames, runs with different frame
+intervals, --fps, --crf, --height or --ylim out of range; 1 if ffmpeg is missing or fails.
 """
 
 from __future__ import annotations
@@ -74,18 +74,24 @@ class Panel:
         fig.text(cx, top - 102 / H, "red rim: arch about to be removed", ha="center", va="top",
                  fontsize=8, color=draw.HIGHLIGHT_COLOUR)
         ex = run.exits
+        self.exits_known = run.exits_known
         self.t_orig = np.array(sorted(t for t, _, s in ex if s == "original"))
         self.t_added = np.array(sorted(t for t, _, s in ex if s == "added"))
 
     def update(self, f):
         hl = highlighted(self.windows, f.time, f.ids)
         self.layer.update(f.x, f.y, f.angle, hl)
+        self.clock.set_text(f"t = {f.time:6.2f} s")
+        arch = "   arch!" if hl.any() else ""
+        if not self.exits_known:  # no egress.csv: not "0 exits", which would read as a clog
+            self.counts.set_text("exits: unknown (no egress.csv)")
+            self.rate.set_text("Q~ = ?" + arch)
+            return
         no = int(np.searchsorted(self.t_orig, f.time + EPS, side="right"))
         na = int(np.searchsorted(self.t_added, f.time + EPS, side="right"))
-        self.clock.set_text(f"t = {f.time:6.2f} s")
         self.counts.set_text(f"exits: {no} original, {na} added")
         q = f"{no / f.time:.2f} /s" if f.time > 0 else "-"
-        self.rate.set_text(f"Q~ = {q}" + ("   arch!" if hl.any() else ""))
+        self.rate.set_text(f"Q~ = {q}" + arch)
 
 
 def frame_interval(run) -> float:
@@ -104,6 +110,10 @@ def select(args):
             runs.append(load_run(path))
         except TrajectoryError as e:
             raise UserError(str(e)) from None
+    for r in runs:
+        if not r.exits_known:
+            sys.stderr.write(f"clogsim movie: note: {r.path} has no egress.csv: its exits and "
+                             "Q~ are shown as unknown\n")
     dts = [frame_interval(r) for r in runs]
     if any(abs(d - dts[0]) > 1e-9 * max(1.0, dts[0]) for d in dts):
         listed = ", ".join(f"{r.path}: {d:g} s" for r, d in zip(runs, dts))
@@ -146,13 +156,18 @@ def render(args) -> str:
                          "bash tools/install-deps.sh installs it)\n")
         return ""
     silo = draw.Silo.from_config(runs[0].config)
-    ylim = tuple(args.ylim) if args.ylim else (-0.25, silo.total_height + 0.02)
+    if args.ylim and (problem := draw.ylim_problem(args.ylim, silo)):
+        raise UserError(f"--ylim {args.ylim[0]:g} {args.ylim[1]:g}: {problem}")
+    ylim = tuple(args.ylim) if args.ylim else draw.default_ylim(silo)
     # Layout in pixels: per panel a header of text, then the silo at equal aspect.
     header, pad = 118, 8
     H = draw.even(args.height)
     ah = H - header - 2 * pad
     aw = ah * (silo.width + 0.08) / (ylim[1] - ylim[0])
     pw = max(aw + 2 * pad, 300)
+    if problem := draw.size_problem(pw * len(runs), H):
+        raise UserError(f"{problem}: show a longer range with --ylim Y0 Y1, a smaller --height "
+                        "or fewer runs")
     W = draw.even(pw * len(runs))
     pw = W / len(runs)
     fig = draw.new_figure(W, H)
@@ -207,25 +222,44 @@ def render(args) -> str:
             f"for {t1 - t0:.2f} s simulated, frames every {dt:g} s), rendered in {el:.1f} s")
 
 
+# What ffmpeg and libx264 take: outside these --fps and --crf failed in ffmpeg (NaN, inf, 1e-9
+# fps) only once the frames were being rendered, or were clamped without a word (crf 100).
+FPS_RANGE = (1e-3, 1e3)
+CRF_RANGE = (0, 51)
+
+
+def option_problem(args):
+    """Why --fps, --crf or --height cannot make a movie, or None (checked before any frame)."""
+    lo, hi = FPS_RANGE
+    if not lo <= args.fps <= hi:  # (NaN fails this too)
+        return f"--fps {args.fps:g}: frames per second from {lo:g} to {hi:g}"
+    if not CRF_RANGE[0] <= args.crf <= CRF_RANGE[1]:
+        return f"--crf {args.crf}: libx264's quality is from {CRF_RANGE[0]} to {CRF_RANGE[1]}"
+    if args.height < 200:
+        return "--height must be at least 200 pixels"
+    if args.height > draw.MAX_SIDE:
+        return f"--height {args.height}: at most {draw.MAX_SIDE} pixels (libx264's largest frame)"
+    return None
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="clogsim movie", description=__doc__.split("\n\n")[1],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders with trajectory.xyz")
     p.add_argument("--out", required=True, metavar="FILE.mp4",
                    help="the movie (or FILE.png: the one frame at --from)")
-    p.add_argument("--fps", type=float, default=25.0, help="movie frames per second (25)")
+    p.add_argument("--fps", type=float, default=25.0,
+                   help="movie frames per second, 0.001 to 1000 (25)")
     p.add_argument("--from", dest="t_from", type=float, metavar="T", help="first time [s]")
     p.add_argument("--to", dest="t_to", type=float, metavar="T", help="last time [s]")
     p.add_argument("--height", type=int, default=960, help="movie height in pixels (960)")
     p.add_argument("--ylim", type=float, nargs=2, metavar=("Y0", "Y1"),
                    help="vertical range shown [m] (default: the whole silo)")
-    p.add_argument("--crf", type=int, default=23, help="x264 quality, lower is better (23)")
+    p.add_argument("--crf", type=int, default=23,
+                   help="x264 quality, 0 to 51, lower is better (23)")
     args = p.parse_args(argv)
-    if args.fps <= 0:
-        sys.stderr.write("clogsim movie: --fps must be positive\n")
-        return 2
-    if args.height < 200:
-        sys.stderr.write("clogsim movie: --height must be at least 200 pixels\n")
+    if problem := option_problem(args):
+        sys.stderr.write(f"clogsim movie: {problem}\n")
         return 2
     try:
         summary = render(args)

@@ -187,4 +187,8 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    from trajectory import TrajectoryError
+    try:
+        main()
+    except TrajectoryError as e:  # a damaged run folder: one sentence, not a traceback
+        sys.exit(f"pile_statics: {e}")

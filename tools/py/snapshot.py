@@ -15,12 +15,14 @@ rotation, and
 * --time T: the trajectory frame nearest to T (it must lie within half a frame interval of T);
   the disks of an arch removed later are ringed during the clog that preceded the removal.
 
-Exit status 2 for bad input (a missing folder, no such arch, no frames where they are needed).
+Exit status 2 for bad input (a missing folder, no such arch, no frames where they are needed, a
+damaged file of the run, a --time or --ylim that cannot be drawn).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 
@@ -73,8 +75,13 @@ def highlighted(windows, t, ids):
 def snapshot(args) -> str:
     if args.out and (problem := draw.output_problem(args.out)):
         raise UserError(f"--out {args.out}: {problem}")
+    if args.time is not None and not (math.isfinite(args.time) and args.time >= 0):
+        raise UserError(f"--time {args.time:g}: a time in seconds since the opening (finite, "
+                        ">= 0)")  # (the nearest frame to NaN was the first)
     run = load_run(args.run, frames=False)
     silo = draw.Silo.from_config(run.config)
+    if args.ylim and (problem := draw.ylim_problem(args.ylim, silo)):
+        raise UserError(f"--ylim {args.ylim[0]:g} {args.ylim[1]:g}: {problem}")
     notes = []
     arch = None
     if args.arch is not None:
@@ -158,6 +165,16 @@ def snapshot(args) -> str:
     yr = (ylim[1] - ylim[0]) if ylim else silo.total_height + 0.27
     width_in = 5.0 if arch is not None else 3.2
     height_in = width_in * yr / xr + 0.6
+    out = args.out
+    if not out:
+        name = f"snapshot-arch-{args.arch}.png" if arch is not None else f"snapshot-t{t:g}.png"
+        out = os.path.join(args.run, name)
+    ext = os.path.splitext(out)[1].lower()
+    if ext not in (".png", ".svg"):
+        raise UserError(f"--out {out}: the file name must end in .png or .svg")
+    dpi = 150 if ext == ".png" else 100
+    if problem := draw.size_problem(width_in * dpi, height_in * dpi):
+        raise UserError(f"{problem}: show a shorter range with --ylim Y0 Y1")
     fig = draw.new_figure(int(width_in * 100), int(height_in * 100), dpi=100)
     ax = fig.add_axes([0.02, 0.02, 0.96, 1 - 0.6 / height_in - 0.02])
     draw.setup_axes(ax, silo, ylim)
@@ -179,15 +196,8 @@ def snapshot(args) -> str:
              weight="bold")
     fig.text(0.5, 1 - 0.34 / height_in, title, ha="center", va="top", fontsize=9)
 
-    out = args.out
-    if not out:
-        name = f"snapshot-arch-{args.arch}.png" if arch is not None else f"snapshot-t{t:g}.png"
-        out = os.path.join(args.run, name)
-    ext = os.path.splitext(out)[1].lower()
-    if ext not in (".png", ".svg"):
-        raise UserError(f"--out {out}: the file name must end in .png or .svg")
     try:
-        fig.savefig(out, dpi=150 if ext == ".png" else 100, metadata=cd.NO_DATE[ext[1:]])
+        fig.savefig(out, dpi=dpi, metadata=cd.NO_DATE[ext[1:]])
     except OSError as e:  # (checked before drawing; this is a race or a full disk)
         raise UserError(f"--out {out}: cannot be written ({e.strerror})") from e
     for n in notes:

@@ -16,6 +16,7 @@ This module needs only the standard library (no numpy), so tests can import it a
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 import re
@@ -121,9 +122,30 @@ def parse_trajectory(text: str) -> list:
     return frames
 
 
+def read_text(path: str, error=TrajectoryError, newline=None) -> str:
+    """The whole of a text file (UTF-8). A file that is not text (binary, or damaged) or cannot be
+    read raises `error` naming it, so that every reader of a run or sweep folder refuses it in one
+    sentence instead of a traceback."""
+    try:
+        with open(path, encoding="utf-8", newline=newline) as f:
+            return f.read()
+    except UnicodeDecodeError as e:
+        raise error(f"{path}: not a text file (byte {e.start} is not UTF-8)") from None
+    except OSError as e:
+        raise error(f"{path}: cannot be read ({e.strerror})") from None
+
+
+def read_json(path: str, error=TrajectoryError):
+    """The JSON value of a file (summary.json), or `error` naming the file and where it breaks."""
+    try:
+        return json.loads(read_text(path, error))
+    except json.JSONDecodeError as e:
+        raise error(f"{path}: not JSON ({e.msg}, line {e.lineno} column {e.colno}; "
+                    "cut short?)") from None
+
+
 def read_trajectory(path: str) -> list:
-    with open(path, "r", encoding="utf-8") as f:
-        return parse_trajectory(f.read())
+    return parse_trajectory(read_text(path))
 
 
 def strip_ini_comment(line: str) -> str:
@@ -136,19 +158,23 @@ def strip_ini_comment(line: str) -> str:
     return line
 
 
-def read_ini(path: str) -> dict:
-    """config.ini as {"section.key": "value"} (the format of `clogsim config`)."""
+def read_ini(path: str, error=TrajectoryError) -> dict:
+    """config.ini as {"section.key": "value"} (the format of `clogsim config`). A line that is
+    neither a [section] nor name = value raises `error` naming the file and line, as clogsim's
+    own reader does (core/settings.cpp): a damaged config.ini read as the defaults would give
+    the answers of another experiment."""
     out, section = {}, ""
-    with open(path, "r", encoding="utf-8") as f:
-        for raw in f:
-            line = strip_ini_comment(raw.rstrip("\n")).strip()
-            if not line:
-                continue
-            if line.startswith("[") and line.endswith("]"):
-                section = line[1:-1].strip()
-            elif "=" in line:
-                k, v = line.split("=", 1)
-                out[f"{section}.{k.strip()}" if section else k.strip()] = v.strip()
+    for n, raw in enumerate(read_text(path, error).split("\n"), start=1):
+        line = strip_ini_comment(raw).strip()
+        if not line:
+            continue
+        if line.startswith("[") and line.endswith("]"):
+            section = line[1:-1].strip()
+        elif "=" in line and line.split("=", 1)[0].strip():
+            k, v = line.split("=", 1)
+            out[f"{section}.{k.strip()}" if section else k.strip()] = v.strip()
+        else:
+            raise error(f"{path}:{n}: expected 'name = value' or '[section]', got {line[:40]!r}")
     return out
 
 
@@ -163,8 +189,7 @@ def read_exits(path: str, error=TrajectoryError) -> list:
     time, and a row cut before its species would be an exit of no species. Any other row that is
     not a time, an integer id and "original" or "added" raises `error` naming the file and line,
     so that a damaged file is not read as fewer or different exits."""
-    with open(path, newline="", encoding="utf-8") as f:
-        lines = f.readlines()
+    lines = io.StringIO(read_text(path, error, newline=""), newline="").readlines()
     if lines and not lines[-1].endswith("\n"):
         lines.pop()
     reader = csv.DictReader(lines)
@@ -196,6 +221,7 @@ class RunFolder:
     exits: list  # (t, id, species), in order
     arches: list  # the arches.jsonl records, in order
     frames: list = field(default_factory=list)
+    exits_known: bool = True  # False without egress.csv: `exits` is then empty, not "none yet"
 
     def setting(self, key: str, default=None, kind=float):
         v = self.config.get(key)
@@ -228,19 +254,22 @@ def load_run(path: str, frames: bool = True) -> RunFolder:
     config = read_ini(cfg_path)
     summary = {}
     if os.path.exists(os.path.join(path, "summary.json")):
-        with open(os.path.join(path, "summary.json"), encoding="utf-8") as f:
-            summary = json.load(f)
-    exits = []
-    if os.path.exists(os.path.join(path, "egress.csv")):
+        summary = read_json(os.path.join(path, "summary.json"))
+        if not isinstance(summary, dict):
+            raise TrajectoryError(f"{os.path.join(path, 'summary.json')}: not a JSON object")
+    exits, exits_known = [], os.path.exists(os.path.join(path, "egress.csv"))
+    if exits_known:
         exits = read_exits(os.path.join(path, "egress.csv"))
     arches = []
     if os.path.exists(os.path.join(path, "arches.jsonl")):
-        from clogsim_data import DataError, read_jsonl  # (clogsim_data imports this module)
+        # (clogsim_data imports this module)
+        from clogsim_data import DataError, arch_record_problem, read_jsonl
         try:
-            arches, _ = read_jsonl(os.path.join(path, "arches.jsonl"))
+            arches, _ = read_jsonl(os.path.join(path, "arches.jsonl"), arch_record_problem)
         except DataError as e:
             raise TrajectoryError(str(e))
-    run = RunFolder(path=path, config=config, summary=summary, exits=exits, arches=arches)
+    run = RunFolder(path=path, config=config, summary=summary, exits=exits, arches=arches,
+                    exits_known=exits_known)
     if frames:
         tpath = os.path.join(path, TRAJECTORY_FILE)
         if not os.path.exists(tpath):
