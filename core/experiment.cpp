@@ -282,7 +282,9 @@ ExperimentResult Experiment::discharge(Engine& engine, ExperimentState state, do
   // The reports check every whole simulated second; the last stretch (all of a run shorter than
   // a second) is checked here.
   check_integrity(positions(engine));
-  res.duration = engine.time() - t0;
+  // A complete discharge lasted `duration`: engine.time() - t0 rounds in the last place (t0 is
+  // not 0), and gave 7.999999999999999 s for 8 s and a Q of 7.875000000000001 for 63 exits.
+  res.duration = engine.time() >= t_end ? duration : engine.time() - t0;
   progress(engine.time());
   return res;
 }

@@ -1,5 +1,6 @@
 #include "tools/configuration.hpp"
 
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -61,6 +62,18 @@ void Configuration::validate() const {
   const std::pair<const char*, double> clocks[] = {
       {"experiment.kick_period", experiment.kick_period},
       {"experiment.clog_time", experiment.clog_time}};
+  // And its discharge ends on the grid: a run.duration between two grid points ran to the next
+  // one (0.0015 s with steps of 1 ms: 0.002 s, recorded as such, against the 0.0015 s asked).
+  if (run.engine == "box2d") {
+    const double steps = run.duration / box2d.time_step;
+    if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+      std::ostringstream os;
+      os << "run.duration = " << run.duration << " s is not a whole number of Box2D steps "
+         << "(box2d.time_step = " << box2d.time_step << " s): the run would end at "
+         << std::ceil(steps) * box2d.time_step << " s; give a multiple of the step";
+      throw SettingsError(os.str());
+    }
+  }
   for (const auto& [name, period] : clocks)
     if (run.engine == "box2d" && box2d.time_step > period) {
       std::ostringstream os;

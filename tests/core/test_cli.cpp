@@ -116,6 +116,10 @@ TEST(BadInput, KicksFasterThanLight) {
 TEST(BadInput, Box2DTimeStepLongerThanTheKickPeriod) {
   expect_refused({"--engine", "box2d", "--set", "box2d.time_step=1"},
                  "box2d.time_step = 1 s is longer than experiment.kick_period = 0.1 s");
+  // A duration between two grid points ran to the next one (0.0015 s became 0.002 s).
+  expect_refused({"--engine", "box2d", "--duration", "0.0015"},
+                 "run.duration = 0.0015 s is not a whole number of Box2D steps (box2d.time_step = "
+                 "0.001 s): the run would end at 0.002 s");
   // The clog time too: at 1e-6 s one frozen state was found clogged 250226 times in a 0.5 s run.
   expect_refused({"--engine", "box2d", "--set", "experiment.clog_time=1e-06"},
                  "box2d.time_step = 0.001 s is longer than experiment.clog_time = 1e-06 s");

@@ -109,6 +109,19 @@ TEST(ClogRule, ArchIsRemovedAfterFiveSecondsAndTheClockRestarts) {
   EXPECT_DOUBLE_EQ(res.duration, 12.0);
 }
 
+// A complete discharge lasted what was asked, to the last bit: t_end - t0 rounds when t0 (the
+// end of the settling) is not 0 (an 8 s run recorded 7.999999999999999 s, and Q = 63 / that).
+TEST(ClogRule, ACompleteRunLastsExactlyItsDuration) {
+  ExperimentSettings s = ten_disks();
+  s.settle_time = 5.0;
+  Experiment ex(s, 1);
+  StagedEngine engine(staged_positions(s.silo));
+  Recorder rec;
+  const ExperimentResult res = ex.run(engine, 3.3, rec);  // (5 + 3.3) - 5 = 3.3000000000000007
+  EXPECT_FALSE(res.interrupted);
+  EXPECT_EQ(res.duration, 3.3);
+}
+
 TEST(ClogRule, AnExitRestartsTheClock) {
   Experiment ex(ten_disks(), 1);
   StagedEngine engine(staged_positions(ex.settings().silo));
