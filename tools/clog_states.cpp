@@ -1,6 +1,7 @@
 #include "tools/clog_states.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -24,6 +25,9 @@ std::vector<ClogState> read_clogs(const std::filesystem::path& file, const DiskS
     } catch (const nlohmann::json::exception& e) {
       throw SettingsError(where + " is not JSON (" + e.what() + "); a run killed mid-line?");
     }
+    if (!j.is_object())
+      throw SettingsError(where + " is not an arch record of clogsim (a JSON " + j.type_name() +
+                          ", not an object)");
     const bool found = j.value("found", false);
     if (!found && !with_unfound) continue;  // no arch: no clogged state to kick
     try {
@@ -32,13 +36,21 @@ std::vector<ClogState> read_clogs(const std::filesystem::path& file, const DiskS
       c.time = j.at("time").get<double>();
       c.found = found;
       c.positions.assign(disks.properties.size(), Vec2(NAN, NAN));
-      for (const auto& d : j.at("disks")) c.arch.push_back(d.at("id").get<int>());
+      // A disk's id, a whole number of the configuration's range (get<int> read 2^32 as disk 0
+      // and 3.7 as disk 3).
+      const auto n = static_cast<std::int64_t>(disks.properties.size());
+      auto disk_id = [&](const nlohmann::json& d, const char* what) {
+        const nlohmann::json& id = d.at("id");
+        if (!id.is_number_integer() || id.get<std::int64_t>() < 0 || id.get<std::int64_t>() >= n)
+          throw SettingsError(where + ": " + what + " " + id.dump() +
+                              " is not a disk of the run's configuration (0 to " +
+                              std::to_string(n - 1) + ")");
+        return static_cast<int>(id.get<std::int64_t>());
+      };
+      for (const auto& d : j.at("disks")) c.arch.push_back(disk_id(d, "arch disk"));
       c.weak = j.value("weak", false);
       for (const auto& d : j.at("all")) {
-        const int id = d.at("id").get<int>();
-        if (id < 0 || id >= static_cast<int>(disks.properties.size()))
-          throw SettingsError(where + ": disk " + std::to_string(id) +
-                              " is not a disk of the run's configuration");
+        const int id = disk_id(d, "disk");
         const double r = d.at("radius").get<double>();
         const double want = disks.properties[id].radius;
         if (std::abs(r - want) > 1e-12 * want)
@@ -50,11 +62,7 @@ std::vector<ClogState> read_clogs(const std::filesystem::path& file, const DiskS
       for (const auto& p : c.positions)
         if (!std::isfinite(p.x()))
           throw SettingsError(where + ": not every disk of the configuration is listed");
-      for (int id : c.arch) {
-        if (id < 0 || id >= static_cast<int>(disks.properties.size()))
-          throw SettingsError(where + ": arch disk " + std::to_string(id) + " is not a disk");
-        c.n_added += disks.species[id] == Species::kAdded;
-      }
+      for (int id : c.arch) c.n_added += disks.species[id] == Species::kAdded;
       clogs.push_back(std::move(c));
     } catch (const nlohmann::json::exception& e) {
       throw SettingsError(where + " is not an arch record of clogsim (" + e.what() + ")");

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/settings.hpp"
+#include "tests/support/files.hpp"
 #include "tools/commands.hpp"
 #include "tools/configuration.hpp"
 
@@ -187,6 +188,23 @@ TEST(ClogSurvival, RefusesWhatItCannotSetUp) {
   std::ofstream(foreign / "arches.jsonl") << "{\"index\": 0, \"found\": true}\n";
   EXPECT_NE(refusal({foreign.string(), "--out", out}).find("line 1 is not an arch record"),
             std::string::npos);
+  // A line of JSON that is no object, and disk ids that are no whole numbers of the run's
+  // range (read as disk 0 and disk 3 by a narrowing get<int>), are refused naming the line.
+  std::ofstream(foreign / "arches.jsonl") << "[1, 2]\n";
+  EXPECT_NE(refusal({foreign.string(), "--out", out})
+                .find("line 1 is not an arch record of clogsim (a JSON array, not an object)"),
+            std::string::npos);
+  for (const std::string bad : {"4294967296", "3.7", "-1", "\"0\""}) {
+    std::string text = test_support::slurp(dir / "arches.jsonl");
+    const std::string arch = "\"disks\":[{\"id\":0}]";
+    ASSERT_NE(text.find(arch), std::string::npos) << text;
+    text.replace(text.find(arch), arch.size(), "\"disks\":[{\"id\":" + bad + "}]");
+    std::ofstream(foreign / "arches.jsonl") << text;
+    EXPECT_NE(refusal({foreign.string(), "--out", out})
+                  .find("line 2: arch disk " + bad + " is not a disk of the run's configuration"),
+              std::string::npos)
+        << bad;
+  }
   // A line cut short (a run killed while writing).
   std::ofstream(dir / "arches.jsonl", std::ios::app) << "{\"index\": 1, \"fou";
   EXPECT_NE(refusal({dir.string(), "--out", out}).find("line 3 is not JSON"), std::string::npos);
