@@ -148,6 +148,17 @@ int run_command(const std::vector<std::string>& args) {
   options.stop = stop_on_signals();
   options.resume = !resume.empty();
   const nlohmann::json s = run_realization(config, out, options);
+  // Stopped before the discharge began (in the deposit or its settling): Q would be 0 / 0.
+  if (s["interrupted"].get<bool>() && s["duration"].get<double>() == 0.0) {
+    std::printf(
+        "%s r=%g chi=%g seed=%llu: interrupted before the discharge began (deposit or settling): "
+        "nothing measured, no checkpoint to continue from (remove %s to run it again)  "
+        "wall=%.1f s\n",
+        s["engine"].get<std::string>().c_str(), s["r"].get<double>(), s["chi"].get<double>(),
+        static_cast<unsigned long long>(config.run.seed), out.c_str(),
+        s["wall_seconds"].get<double>());
+    return 130;
+  }
   std::printf(
       "%s r=%g chi=%g seed=%llu: Q=%.4f /s  Q_tilde=%.4f /s  arches=%ld  exits=%ld+%ld  "
       "simulated=%.1f s  wall=%.1f s  -> %s\n",

@@ -578,6 +578,25 @@ TEST(Sweep, EtaFromTheRunningRealizations) {
   EXPECT_DOUBLE_EQ(eta_from_running({{100.0, 7.0}}, 0, 100.0), 0.0);  // about to finish
 }
 
+// A run stopped before its discharge began said "Q=0.0000 /s" (0 exits in 0 s) and exit status
+// 130, and had no checkpoint: it says that nothing was measured (found by a read-only audit).
+TEST(Sweep, ARunStoppedInItsSettlingSaysThatNothingWasMeasured) {
+  const fs::path dir = scratch("stopped_settling");
+  const fs::path log = dir / "log.txt";
+  // 250 disks and 5 s of settling take tens of wall seconds: 1 s in, it is settling.
+  const pid_t pid = spawn({"run", "--out", (dir / "run").string(), "-q"}, log);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_for(pid), 130);
+  const std::string said = slurp(log);
+  EXPECT_NE(said.find("interrupted before the discharge began (deposit or settling): nothing "
+                      "measured, no checkpoint to continue from"),
+            std::string::npos)
+      << said;
+  EXPECT_EQ(said.find("Q="), std::string::npos) << said;
+  fs::remove_all(dir);
+}
+
 // What goes to standard output must arrive: `clogsim config > my.ini` on a full disk gave a cut
 // file and exit status 0 (found by a read-only audit). One check in main, for every command.
 TEST(Sweep, AFullStandardOutputIsAnError) {
