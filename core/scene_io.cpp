@@ -407,14 +407,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 }
 
 Scene read_scene(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::error_code ec;
-  if (!in || std::filesystem::is_directory(file, ec))
-    throw SettingsError("cannot read scene file '" + file.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw SettingsError("cannot read scene file '" + file.string() + "'");
-  return parse_scene(ss.str(), file.string());
+  // (some 100 bytes per disk: 4 GiB is tens of millions of disks)
+  return parse_scene(read_text_input(file, "scene file", std::size_t{4} << 30), file.string());
 }
 
 void validate_scene(const Scene& scene, const std::string& source) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 namespace clogsim {
 
@@ -224,12 +225,31 @@ void SettingsRegistry::set_assignment(const std::string& assignment) {
   set(assignment.substr(0, eq), assignment.substr(eq + 1));
 }
 
-void SettingsRegistry::load_ini(const std::filesystem::path& file) {
+std::string read_text_input(const std::filesystem::path& file, const std::string& what,
+                            std::size_t max_bytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))  // (an ifstream opens a folder and reads nothing)
-    throw SettingsError("config file '" + file.string() + "' is a folder, not a file");
-  std::ifstream in(file);
-  if (!in) throw SettingsError("cannot read config file '" + file.string() + "'");
+    throw SettingsError(what + " '" + file.string() + "' is a folder, not a file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SettingsError("cannot read " + what + " '" + file.string() + "'");
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    const std::string_view chunk(buffer, static_cast<std::size_t>(in.gcount()));
+    if (chunk.find('\0') != std::string_view::npos)  // (checked as read: /dev/zero never ends)
+      throw SettingsError(what + " '" + file.string() + "' holds a NUL byte: not a text file");
+    if (text.size() + chunk.size() > max_bytes)
+      throw SettingsError(what + " '" + file.string() + "' holds more than " +
+                          std::to_string(max_bytes) + " bytes: not a " + what);
+    text += chunk;
+  }
+  if (in.bad()) throw SettingsError("cannot read " + what + " '" + file.string() + "'");
+  return text;
+}
+
+void SettingsRegistry::load_ini(const std::filesystem::path& file) {
+  // (a config.ini is some 7 kB; 16 MiB is more than any)
+  std::istringstream in(read_text_input(file, "config file", std::size_t{16} << 20));
   std::string line, section;
   int number = 0;
   std::map<std::string, int> seen;  // key -> line: a key set twice in one file is a slip

@@ -26,6 +26,12 @@ class SettingsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The whole of the text file `file` (what it is, e.g. "config file", names it in the errors):
+/// SettingsError if it cannot be read, is a folder, holds more than `max_bytes` (an endless
+/// device such as /dev/zero, or the wrong file) or a NUL byte (not text).
+std::string read_text_input(const std::filesystem::path& file, const std::string& what,
+                            std::size_t max_bytes);
+
 /// Levenshtein distance between two words, for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 

@@ -216,6 +216,15 @@ TEST(BadInput, AFolderAsTheConfigFile) {
   fs::create_directories(dir);
   expect_refused({dir.string()}, "config file '" + dir.string() + "' is a folder, not a file");
   fs::remove_all(dir);
+  // Nor is a file that is no text (run /dev/zero ran the default experiment): refused at its
+  // first NUL byte, so that an endless device ends at once.
+  const fs::path binary = fs::temp_directory_path() / "clogsim_cli_config_binary.ini";
+  test_support::write(binary, std::string("[run]\nseed = 3\n\0\0\0", 18));
+  expect_refused({binary.string()},
+                 "config file '" + binary.string() + "' holds a NUL byte: not a text file");
+  if (fs::exists("/dev/zero"))
+    expect_refused({"/dev/zero"}, "config file '/dev/zero' holds a NUL byte");
+  fs::remove(binary);
 }
 
 TEST(BadInput, NonPositiveDuration) {

@@ -364,6 +364,17 @@ TEST(SceneRefused, InvalidJsonAndUnreadableFiles) {
   EXPECT_REFUSED(refusal_of_text("{\"gravity\": [0, -9.8],\n \"disks\": [\n  {\"x\": 1,}]}"),
                  "s.json: invalid JSON: parse error at line 3, column");
   EXPECT_REFUSED(refusal_of_text(""), "s.json: invalid JSON:");
+  // A file that is no text: refused at its first NUL byte (simulate /dev/zero read until memory
+  // ran out).
+  const fs::path binary = fs::temp_directory_path() / "clogsim_scene_binary.json";
+  test_support::write(binary, std::string("{\"gravity\": [0, -9.8]\0}", 23));
+  try {
+    read_scene(binary);
+    ADD_FAILURE() << "read a binary file";
+  } catch (const SettingsError& e) {
+    EXPECT_REFUSED(std::string(e.what()), "holds a NUL byte: not a text file");
+  }
+  fs::remove(binary);
   // Nesting far deeper than a scene's: refused as it is read (a value 1e5 levels deep, described
   // in the refusal, overflowed the stack).
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
@@ -379,7 +390,7 @@ TEST(SceneRefused, InvalidJsonAndUnreadableFiles) {
     read_scene(fs::temp_directory_path());
     ADD_FAILURE() << "read a folder";
   } catch (const SettingsError& e) {
-    EXPECT_REFUSED(std::string(e.what()), "cannot read scene file");
+    EXPECT_REFUSED(std::string(e.what()), "is a folder, not a file");
   }
   const fs::path bad = temp_file("clogsim_scene_bad.json", "{\"gravity\": [0, -9.8]");
   try {
