@@ -129,6 +129,7 @@ enum class Progress {
   kStarting,          ///< a folder without a readable summary yet (deposit or settling)
   kNotStarted,        ///< no folder
   kOtherSettings,     ///< its config.ini is not the sweep's: the sweep would refuse it
+  kUnreadable,        ///< a summary.json that cannot be read (damaged), named in `why`
 };
 const char* to_string(Progress p);
 
@@ -137,7 +138,7 @@ const char* to_string(Progress p);
 struct RealizationStatus {
   std::string name;
   Progress progress = Progress::kNotStarted;
-  std::string why;                 ///< for kOtherSettings: the first differing setting
+  std::string why;  ///< for kOtherSettings: the first differing setting; kUnreadable: the error
   double reached = std::nan("");   ///< simulated seconds of discharge in its summary.json
   double duration = std::nan("");  ///< the sweep's run.duration [s]
   long exits_original = -1, exits_added = -1, arches = -1;

@@ -40,6 +40,8 @@ const char* to_string(Progress p) {
       return "not started";
     case Progress::kOtherSettings:
       return "other settings";
+    case Progress::kUnreadable:
+      return "summary unreadable";
   }
   return "?";
 }
@@ -77,10 +79,15 @@ std::vector<RealizationStatus> sweep_status(const SweepPlan& plan, const fs::pat
         } catch (const std::exception&) {
           s.builds = {"(unreadable)"};
         }
-      } catch (const std::exception&) {
+      } catch (const std::exception& e) {
         s.reached = std::numeric_limits<double>::quiet_NaN();
+        // None before the first second of discharge; one that is there but cannot be read is
+        // another matter (it was shown as "starting or settling").
+        if (fs::exists(run / "summary.json")) s.why = std::string("summary.json: ") + e.what();
       }
-      if (state == RunState::kComplete)
+      if (!s.why.empty())
+        s.progress = Progress::kUnreadable;
+      else if (state == RunState::kComplete)
         s.progress = Progress::kDone;
       else if (!std::isfinite(s.reached))  // no summary before the first second of discharge
         s.progress = Progress::kStarting;
@@ -190,7 +197,7 @@ std::string status_table(const std::vector<RealizationStatus>& rows) {
   std::map<std::string, std::vector<std::string>> by_builds;
   for (const auto& r : rows) {
     if (r.progress == Progress::kNotStarted || r.progress == Progress::kOtherSettings ||
-        r.progress == Progress::kStarting)  // (no summary yet)
+        r.progress == Progress::kStarting || r.progress == Progress::kUnreadable)  // (no summary)
       continue;
     std::string seq;
     for (const auto& b : r.builds) seq += (seq.empty() ? "" : " then ") + b;

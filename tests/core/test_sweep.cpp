@@ -670,6 +670,16 @@ TEST(Sweep, StatusTellsHowFarEveryRealizationHasGotAndWhatTheRestCosts) {
   EXPECT_EQ(rows[4].progress, Progress::kOtherSettings);
   EXPECT_NE(rows[4].why.find("settle_time"), std::string::npos) << rows[4].why;
   EXPECT_EQ(rows[5].progress, Progress::kDone);
+  {  // A summary that is there but cannot be read is said so, not "starting or settling".
+    const fs::path summary = runs / rows[5].name / "summary.json";
+    const std::string kept = slurp(summary);
+    write(summary, kept.substr(0, kept.size() / 2));
+    const auto damaged = sweep_status(*plan, out);
+    EXPECT_EQ(damaged[5].progress, Progress::kUnreadable);
+    EXPECT_NE(status_table(damaged).find("summary unreadable: summary.json: "), std::string::npos)
+        << status_table(damaged);
+    write(summary, kept);
+  }
   // Pace, per cell: the finished ones, 10 and 20 wall s over 2 s each at chi = 0 (7.5 s per
   // simulated second), 30 over 2 s at chi = 0.4 (15). Partial to redo (chi = 0), not started and
   // other settings (chi = 0.4): 2 x 7.5 + 2 x 2 x 15.
