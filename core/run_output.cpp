@@ -24,7 +24,13 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     out.flush();
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {  // (e.g. a folder of that name): no .tmp left behind
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error("cannot replace " + path.string() + ": " + ec.message());
+  }
 }
 
 void prepare_output_folder(const std::filesystem::path& dir, const std::string& key) {

@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "core/build_id.hpp"
+#include "core/run_output.hpp"
 #include "core/settings.hpp"
 #include "events/edmd_settings.hpp"
 #include "tests/support/files.hpp"
@@ -306,4 +307,18 @@ TEST(RunResume, ARunNamesTheBuildsThatRanIt) {
 }
 
 }  // namespace
+// A file that cannot replace its target (here a folder of that name: sweep --merge with a folder
+// called results.csv) is an error that leaves no .tmp behind.
+TEST(RunOutput, AFailedReplacementLeavesNoTemporaryFile) {
+  const fs::path dir = fs::temp_directory_path() / "clogsim_atomic_write";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "results.csv" / "inside");
+  EXPECT_THROW(write_file_atomically(dir / "results.csv", "a,b\n"), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir / "results.csv.tmp"));
+  write_file_atomically(dir / "plain.csv", "a,b\n");  // and an ordinary one is written
+  EXPECT_EQ(test_support::slurp(dir / "plain.csv"), "a,b\n");
+  EXPECT_FALSE(fs::exists(dir / "plain.csv.tmp"));
+  fs::remove_all(dir);
+}
+
 }  // namespace clogsim
