@@ -1,6 +1,7 @@
 #include "core/settings.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -30,6 +31,8 @@ std::vector<std::string> split_list(const std::string& key, const std::string& t
     out.push_back(item);
   }
   if (out.empty()) throw SettingsError(key + " is empty: give at least one value");
+  if (trim(text).back() == ',')  // (getline yields no entry after a last comma)
+    throw SettingsError(key + " = '" + text + "' has an empty entry: give a comma list");
   return out;
 }
 
@@ -65,9 +68,10 @@ double parse_double(const std::string& key, const std::string& text) {
   errno = 0;
   const double v = std::strtod(t.c_str(), &end);
   // ERANGE also flags an underflow (1e-310, a subnormal, or 1e-400, rounded to 0): a finite value,
-  // left to the setting's range; only an overflow (+-HUGE_VAL) is refused here.
+  // left to the setting's range; only an overflow (+-HUGE_VAL) is refused here. strtod also reads
+  // hexadecimal (0x10 = 16), which no physicist means: decimal only.
   if (t.empty() || end != t.c_str() + t.size() || (errno == ERANGE && std::abs(v) > 1.0) ||
-      !std::isfinite(v))
+      !std::isfinite(v) || t.find_first_of("xX") != std::string::npos)
     throw SettingsError(key + " = '" + text + "' is not a finite number");
   return v;
 }
@@ -154,13 +158,16 @@ void SettingsRegistry::add(const std::string& key, std::uint64_t* value, const s
 void SettingsRegistry::add(const std::string& key, bool* value, const std::string& doc) {
   add_entry({key, doc, "true or false",
              [=](const std::string& text) {
-               const std::string t = trim(text);
+               std::string t = trim(text);
+               std::transform(t.begin(), t.end(), t.begin(),
+                              [](unsigned char c) { return std::tolower(c); });
                if (t == "true" || t == "1" || t == "yes" || t == "on")
                  *value = true;
                else if (t == "false" || t == "0" || t == "no" || t == "off")
                  *value = false;
                else
-                 throw SettingsError(key + " = '" + text + "' is not true or false");
+                 throw SettingsError(key + " = '" + text +
+                                     "' is not true or false (nor 1 or 0, yes or no, on or off)");
              },
              [=] { return std::string(*value ? "true" : "false"); },
              [=] { return nlohmann::json(*value); }});

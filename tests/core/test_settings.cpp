@@ -60,7 +60,26 @@ TEST_F(Fixture, RefusesNonNumbers) {
   EXPECT_NE(error_of("box.count", "2.5").find("not a whole number"), std::string::npos);
   EXPECT_NE(error_of("other.seed", "-1").find("not a whole number"), std::string::npos);
   EXPECT_NE(error_of("box.flag", "maybe").find("not true or false"), std::string::npos);
+  // Hexadecimal, which strtod reads (0x10 was 16), is no physicist's number.
+  EXPECT_NE(error_of("box.length", "0x1").find("not a finite number"), std::string::npos);
+  EXPECT_NE(error_of("box.length", "0X1p1").find("not a finite number"), std::string::npos);
   EXPECT_EQ(length, 1.5);  // unchanged by the refused values
+}
+
+// True and False (Python's spelling) are read as true and false: only "True" was refused.
+TEST_F(Fixture, BooleansInAnyCase) {
+  r.set("box.flag", "False");
+  EXPECT_FALSE(flag);
+  r.set("box.flag", " TRUE ");
+  EXPECT_TRUE(flag);
+  EXPECT_NE(error_of("box.flag", "T").find("nor 1 or 0, yes or no, on or off"), std::string::npos);
+}
+
+// A list that ends with a comma has an empty last entry, as one with ",," has one inside.
+TEST(SplitList, ATrailingCommaIsAnEmptyEntry) {
+  EXPECT_EQ(split_list("k", "0.2, 0.4"), (std::vector<std::string>{"0.2", "0.4"}));
+  for (const std::string text : {"0.2,0.4,", "0.2,,0.4", "0.2, 0.4 , "})
+    EXPECT_THROW(split_list("k", text), SettingsError) << text;
 }
 
 TEST_F(Fixture, RefusesOutOfRangeWithTheRange) {
