@@ -256,7 +256,9 @@ std::string read_text_input(const std::filesystem::path& file, const std::string
 
 void SettingsRegistry::load_ini(const std::filesystem::path& file) {
   // (a config.ini is some 7 kB; 16 MiB is more than any)
-  std::istringstream in(read_text_input(file, "config file", std::size_t{16} << 20));
+  std::string text = read_text_input(file, "config file", std::size_t{16} << 20);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 mark (Windows editors)
+  std::istringstream in(text);
   std::string line, section;
   int number = 0;
   std::map<std::string, int> seen;  // key -> line: a key set twice in one file is a slip

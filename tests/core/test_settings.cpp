@@ -76,6 +76,16 @@ TEST_F(Fixture, BooleansInAnyCase) {
 }
 
 // A list that ends with a comma has an empty last entry, as one with ",," has one inside.
+// An INI file saved by an editor that marks UTF-8 (a byte-order mark first) is read: its first
+// line was refused as "got '\xEF\xBB\xBF[box]'".
+TEST_F(Fixture, AnIniFileWithAByteOrderMarkIsRead) {
+  const auto path = std::filesystem::temp_directory_path() / "clogsim_settings_bom.ini";
+  std::ofstream(path) << "\xEF\xBB\xBF[box]\nlength = 3.5\n";
+  r.load_ini(path);
+  EXPECT_EQ(length, 3.5);
+  std::filesystem::remove(path);
+}
+
 TEST(SplitList, ATrailingCommaIsAnEmptyEntry) {
   EXPECT_EQ(split_list("k", "0.2, 0.4"), (std::vector<std::string>{"0.2", "0.4"}));
   for (const std::string text : {"0.2,0.4,", "0.2,,0.4", "0.2, 0.4 , "})
