@@ -277,6 +277,8 @@ RunState run_state(const SweepPlan& plan, const SweepItem& item, const fs::path&
     return s;
   };
   if (!fs::exists(run)) return RunState::kMissing;
+  // Not ours to remove: a plain file there was deleted and the realization redone.
+  if (!fs::is_directory(run)) return say(RunState::kMismatch, "it is not a folder");
   if (!fs::exists(run / "config.ini")) return say(RunState::kIncomplete, "no config.ini");
   Configuration got, want;
   try {

@@ -836,6 +836,16 @@ TEST(Sweep, MergeRefusesMixedConfigsAndListsMissingRealizations) {
       << e;
   write(cfg, good);
 
+  // A plain file in the place of a run folder is kept and named, not deleted and redone.
+  const fs::path run1 = out / "runs" / "box2d_r0.4_chi0_1";
+  fs::rename(run1, dir / "kept");
+  write(run1, "a file of its own");
+  EXPECT_NE(refusal({"--merge", out}).find("it is not a folder"), std::string::npos);
+  EXPECT_NE(run({"sweep", ini, "--out", out}, log), 0);
+  EXPECT_EQ(slurp(run1), "a file of its own");
+  fs::remove(run1);
+  fs::rename(dir / "kept", run1);
+
   // A folder that is not part of the sweep is refused.
   fs::create_directories(out / "runs" / "box2d_r0.4_chi0.2_0");
   EXPECT_NE(refusal({"--merge", out}).find("is not a realization of the sweep"), std::string::npos);
