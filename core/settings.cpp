@@ -20,6 +20,12 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+std::string shortest_text(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
 std::vector<std::string> split_list(const std::string& key, const std::string& text) {
   std::vector<std::string> out;
   std::stringstream ss(text);
@@ -55,13 +61,6 @@ std::string ini_cannot_hold(const std::string& value) {
 
 namespace {
 
-std::string format_double(double v) {
-  // The shortest text that reads back to the same double.
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
 double parse_double(const std::string& key, const std::string& text) {
   const std::string t = trim(text);
   char* end = nullptr;
@@ -87,7 +86,7 @@ long long parse_integer(const std::string& key, const std::string& text) {
 }
 
 std::string range_text(const SettingsRegistry::Range& r) {
-  return std::string(r.min_open ? "(" : "[") + format_double(r.min) + ", " + format_double(r.max) +
+  return std::string(r.min_open ? "(" : "[") + shortest_text(r.min) + ", " + shortest_text(r.max) +
          (r.max_open ? ")" : "]");
 }
 
@@ -123,7 +122,7 @@ void SettingsRegistry::add(const std::string& key, double* value, const std::str
                                      allowed);
                *value = v;
              },
-             [=] { return format_double(*value); }, [=] { return nlohmann::json(*value); }});
+             [=] { return shortest_text(*value); }, [=] { return nlohmann::json(*value); }});
 }
 
 void SettingsRegistry::add(const std::string& key, int* value, const std::string& doc, int min,

@@ -35,6 +35,10 @@ std::string read_text_input(const std::filesystem::path& file, const std::string
 /// Levenshtein distance between two words, for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
+/// The shortest decimal text that reads back to `v` (1e+300, 0.01): for numbers in messages,
+/// where std::to_string prints 300 digits or rounds 1e-7 to 0.000000.
+std::string shortest_text(double v);
+
 /// `s` without leading and trailing white space.
 std::string trim(const std::string& s);
 

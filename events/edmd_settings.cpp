@@ -105,7 +105,7 @@ void EdmdSettings::validate_settings() const {
         "edmd settings sleep_speed, wake_speed, contact_gap, support_angle, tc, "
         "tc_speed, lift_speed, stall_time and instant_time must not be negative.");
   if (cell_factor < 1.0)
-    throw SettingsError("edmd.cell_factor = " + std::to_string(cell_factor) +
+    throw SettingsError("edmd.cell_factor = " + shortest_text(cell_factor) +
                         " is below 1: cells must be at least one disk diameter wide.");
   if (stall_events < 1) throw SettingsError("edmd.stall_events must be at least 1.");
   if (instant_collisions < 1) throw SettingsError("edmd.instant_collisions must be at least 1.");
@@ -113,17 +113,17 @@ void EdmdSettings::validate_settings() const {
   // A shorter interval would add nothing to the clock at late times (t + pile_check == t): the
   // event loop would check the pile at one instant for ever.
   if (pile_check != 0.0 && pile_check < 1e-6)
-    throw SettingsError("edmd.pile_check = " + std::to_string(pile_check) +
+    throw SettingsError("edmd.pile_check = " + shortest_text(pile_check) +
                         " s: give 0 (off) or at least 1e-6 s.");
   // A disk lifted off a sleeper lands back on it at up to lift_speed: faster than wake_speed,
   // every hop would wake its support, and the lift would undo the sleeping it serves.
   if (sleep_speed > 0 && lift_speed > wake_speed)
-    throw SettingsError("edmd.lift_speed = " + std::to_string(lift_speed) +
-                        " is above edmd.wake_speed = " + std::to_string(wake_speed) +
+    throw SettingsError("edmd.lift_speed = " + shortest_text(lift_speed) +
+                        " is above edmd.wake_speed = " + shortest_text(wake_speed) +
                         ": a disk lifted off a sleeper would wake it when it lands again.");
   if (sleep_speed > 0 && wake_speed < sleep_speed)
-    throw SettingsError("edmd.wake_speed = " + std::to_string(wake_speed) +
-                        " is below edmd.sleep_speed = " + std::to_string(sleep_speed) +
+    throw SettingsError("edmd.wake_speed = " + shortest_text(wake_speed) +
+                        " is below edmd.sleep_speed = " + shortest_text(sleep_speed) +
                         ": a disk that just fell asleep would be woken by its own speed.");
 }
 

@@ -66,7 +66,7 @@ int arch_finder_command(const std::vector<std::string>& args) {
         "default)");
   for (double t : tolerances)
     if (!(t >= 0.0 && t <= 1.0))
-      throw SettingsError("--tolerance " + std::to_string(t) + " is outside [0, 1]");
+      throw SettingsError("--tolerance " + shortest_text(t) + " is outside [0, 1]");
 
   UniqueFile file(nullptr);
   std::string out_path;

@@ -148,8 +148,8 @@ int simulate_command(const std::vector<std::string>& args) {
       const double before = engine->time();
       engine->advance(target);
       if (!(engine->time() > before))
-        throw std::runtime_error(
-            "the " + name + " engine made no progress at t = " + std::to_string(before) + " s");
+        throw std::runtime_error("the " + name +
+                                 " engine made no progress at t = " + shortest_text(before) + " s");
     }
     if (progress) std::fprintf(stderr, "\rclogsim simulate: t = %g of %g s ", target, until);
   }
@@ -163,7 +163,7 @@ int simulate_command(const std::vector<std::string>& args) {
           std::isfinite(d.angle) && std::isfinite(d.omega)))
       throw std::runtime_error(
           "clogsim simulate: disk " + std::to_string(i) +
-          " has left the range of floating-point numbers by t = " + std::to_string(engine->time()) +
+          " has left the range of floating-point numbers by t = " + shortest_text(engine->time()) +
           " s (a non-finite position, velocity, angle or spin); nothing was written");
   }
   if (const auto c = engine->counters(); c.contains("capped") && c["capped"].get<long long>() > 0)

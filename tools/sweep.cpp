@@ -59,11 +59,6 @@ const std::map<std::string, std::string> kPerRealization = {
     {"experiment.size_ratio", "sweep.size_ratios"},
     {"experiment.mixing_ratio", "sweep.mixing_ratios"}};
 
-std::string shortest(double v) {
-  char buf[64];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
-
 /// Settings JSON ({section: {name: value}}) without the keys a sweep sets per realization.
 nlohmann::json comparable(nlohmann::json j) {
   for (const auto& [key, by] : kPerRealization) {
@@ -203,8 +198,8 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
                          i,
                          RandomStream(s.base_seed, Stream::kSweep, std::uint64_t(i)).bits(),
                          ""};
-          item.name =
-              engine + "_r" + shortest(item.r) + "_chi" + shortest(chi) + "_" + std::to_string(i);
+          item.name = engine + "_r" + shortest_text(item.r) + "_chi" + shortest_text(chi) + "_" +
+                      std::to_string(i);
           if (i == 0) {  // every (engine, r, chi) passes the checks a run makes before it starts
             Configuration c;
             plan->configure(item, c, "unused");
@@ -213,8 +208,8 @@ std::unique_ptr<SweepPlan> SweepPlan::load(const fs::path& file) {
               Experiment experiment(c.experiment, item.seed);  // checks that the disks fit
               make_engine(engine, c, experiment.scene());
             } catch (const SettingsError& e) {
-              throw SettingsError("sweep point " + engine + ", r = " + shortest(item.r) +
-                                  ", chi = " + shortest(chi) + ": " + e.what());
+              throw SettingsError("sweep point " + engine + ", r = " + shortest_text(item.r) +
+                                  ", chi = " + shortest_text(chi) + ": " + e.what());
             }
             // (its text depends on none of r, chi: said once, not once per sweep point)
             const std::string w = sleep_outruns_kicks_warning(c);
@@ -263,8 +258,8 @@ void SweepPlan::configure(const SweepItem& item, Configuration& config,
                           const fs::path& run_dir) const {
   for (const auto& [key, text] : assignments_) config.registry.set(key, text);
   config.registry.set("run.engine", item.engine);
-  config.registry.set("experiment.size_ratio", shortest(item.r));
-  config.registry.set("experiment.mixing_ratio", shortest(item.chi));
+  config.registry.set("experiment.size_ratio", shortest_text(item.r));
+  config.registry.set("experiment.mixing_ratio", shortest_text(item.chi));
   config.registry.set("run.seed", std::to_string(item.seed));
   config.registry.set("run.out", run_dir.string());
 }
@@ -369,7 +364,7 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
     if (s.contains("integrity")) {
       const auto& integrity = s["integrity"];
       escapes = std::to_string(integrity["escapes"].get<long>());
-      overlap = shortest(integrity["max_overlap"].get<double>());
+      overlap = shortest_text(integrity["max_overlap"].get<double>());
       if (integrity.contains("max_outside"))
         outside = std::to_string(integrity["max_outside"].get<long>());
     }
@@ -377,15 +372,16 @@ std::vector<std::string> write_results(const SweepPlan& plan, const fs::path& di
       not_found = std::to_string(s["arches_not_found"].get<long>());
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.2f", s["wall_seconds"].get<double>());
-    csv += item.engine + "," + shortest(item.r) + "," + shortest(item.chi) + "," +
-           std::to_string(item.realization) + "," + std::to_string(item.seed) + "," +
-           shortest(s["Q"].get<double>()) + "," + shortest(s["Q_tilde"].get<double>()) + "," +
-           std::to_string(s["exits_original"].get<long>()) + "," +
-           std::to_string(s["exits_added"].get<long>()) + "," +
-           std::to_string(s["arches_removed"].get<long>()) + "," +
-           (s["added_per_arch"].is_number() ? shortest(s["added_per_arch"].get<double>()) : "") +
-           "," + events + "," + escapes + "," + overlap + "," + outside + "," + not_found + "," +
-           wall + "\n";
+    csv +=
+        item.engine + "," + shortest_text(item.r) + "," + shortest_text(item.chi) + "," +
+        std::to_string(item.realization) + "," + std::to_string(item.seed) + "," +
+        shortest_text(s["Q"].get<double>()) + "," + shortest_text(s["Q_tilde"].get<double>()) +
+        "," + std::to_string(s["exits_original"].get<long>()) + "," +
+        std::to_string(s["exits_added"].get<long>()) + "," +
+        std::to_string(s["arches_removed"].get<long>()) + "," +
+        (s["added_per_arch"].is_number() ? shortest_text(s["added_per_arch"].get<double>()) : "") +
+        "," + events + "," + escapes + "," + overlap + "," + outside + "," + not_found + "," +
+        wall + "\n";
   }
   replace_file(dir / "results.csv", csv);
   return missing;
@@ -680,7 +676,7 @@ int sweep_command(const std::vector<std::string>& args) {
   }
   const double log_every = vm["log-every"].as<double>();
   if (!(log_every >= 0.0) || !std::isfinite(log_every))
-    throw SettingsError("--log-every " + std::to_string(log_every) +
+    throw SettingsError("--log-every " + shortest_text(log_every) +
                         " must be a finite number of seconds >= 0");
   const fs::path config = vm["config"].as<std::string>(), dir = vm["out"].as<std::string>();
   // Each realization's config.ini names its folder, DIR/runs/<name>: a folder it could not hold

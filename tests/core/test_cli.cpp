@@ -93,7 +93,10 @@ TEST(BadInput, LiftSpeedBelowLightAndWakeSpeed) {
   expect_refused({"--set", "edmd.lift_speed=1e300"},
                  "edmd.lift_speed = 1e300 is outside the allowed range [0, 299792458) m/s");
   expect_refused({"--set", "edmd.lift_speed=0.05"},
-                 "edmd.lift_speed = 0.050000 is above edmd.wake_speed = 0.010000");
+                 "edmd.lift_speed = 0.05 is above edmd.wake_speed = 0.01");
+  // Numbers in messages as they were given, not in %f (a 300-digit number for 1e300).
+  expect_refused({"--set", "edmd.sleep_speed=1e300"},
+                 "edmd.wake_speed = 0.01 is below edmd.sleep_speed = 1e+300");
   // With sleeping off, wake_speed does nothing, and so does not bound the lift.
   EXPECT_EQ(refusal({"--set", "edmd.lift_speed=0.05", "--set", "edmd.sleep_speed=0", "--set",
                      "experiment.n_disks=10", "--set", "experiment.settle_time=0.1", "--chi", "0",

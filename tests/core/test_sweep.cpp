@@ -286,7 +286,7 @@ TEST(Sweep, BadSweepConfigsAreRefusedBeforeAnyRun) {
     EXPECT_FALSE(fs::exists(dir / "sw #1")) << "the refused sweep made its folder";
   }
   expect_refused(sweep(""), "--jobs 0 is outside", {"--jobs", "0"});
-  expect_refused(sweep(""), "--log-every -1.000000 must be", {"--log-every", "-1"});
+  expect_refused(sweep(""), "--log-every -1 must be", {"--log-every", "-1"});
   EXPECT_NE(refusal({"/nonexistent/sweep.ini", "--out", "x"}).find("cannot read sweep config"),
             std::string::npos);
   EXPECT_NE(refusal({"--merge", "/nonexistent"}).find("no sweep.ini there"), std::string::npos);
