@@ -143,7 +143,8 @@ int simulate_command(const std::vector<std::string>& args) {
   const bool progress = isatty(STDERR_FILENO);
   constexpr int kStretches = 100;
   for (int k = 1; k <= kStretches; ++k) {
-    const double target = k == kStretches ? until : until * k / kStretches;
+    // (divided first: until * k overflowed to infinity for --until 1e307)
+    const double target = k == kStretches ? until : until / kStretches * k;
     while (engine->time() < target) {
       const double before = engine->time();
       engine->advance(target);

@@ -735,6 +735,19 @@ TEST(SceneCli, AStateBeyondTheRangeOfDoublesIsNotWritten) {
   }
   testing::internal::GetCapturedStdout();
   EXPECT_FALSE(fs::exists(out));
+  // Near the largest double the stretches of the advance overflowed first (until * k = inf, an
+  // engine's refusal of t_end = inf); the command says what happened to the disk instead.
+  testing::internal::CaptureStdout();
+  try {
+    simulate_command({in, "--until", "1e307", "--out", out.string()});
+    ADD_FAILURE() << "wrote an overflowed state";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("disk 0 has left the range of floating-point numbers"),
+              std::string::npos)
+        << e.what();
+  }
+  testing::internal::GetCapturedStdout();
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // ------------------------------------------------------------------------------------------------
