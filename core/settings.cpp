@@ -71,7 +71,7 @@ double parse_double(const std::string& key, const std::string& text) {
   // hexadecimal (0x10 = 16), which no physicist means: decimal only.
   if (t.empty() || end != t.c_str() + t.size() || (errno == ERANGE && std::abs(v) > 1.0) ||
       !std::isfinite(v) || t.find_first_of("xX") != std::string::npos)
-    throw SettingsError(key + " = '" + text + "' is not a finite number");
+    throw SettingsError(key + " = '" + t + "' is not a finite number");
   return v;
 }
 
@@ -81,7 +81,7 @@ long long parse_integer(const std::string& key, const std::string& text) {
   errno = 0;
   const long long v = std::strtoll(t.c_str(), &end, 10);
   if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE)
-    throw SettingsError(key + " = '" + text + "' is not a whole number");
+    throw SettingsError(key + " = '" + t + "' is not a whole number");
   return v;
 }
 
@@ -148,7 +148,7 @@ void SettingsRegistry::add(const std::string& key, std::uint64_t* value, const s
                errno = 0;
                const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
                if (t.empty() || t[0] == '-' || end != t.c_str() + t.size() || errno == ERANGE)
-                 throw SettingsError(key + " = '" + text + "' is not a whole number in [0, 2^64)");
+                 throw SettingsError(key + " = '" + t + "' is not a whole number in [0, 2^64)");
                *value = v;
              },
              [=] { return std::to_string(*value); }, [=] { return nlohmann::json(*value); }});
@@ -165,7 +165,7 @@ void SettingsRegistry::add(const std::string& key, bool* value, const std::strin
                else if (t == "false" || t == "0" || t == "no" || t == "off")
                  *value = false;
                else
-                 throw SettingsError(key + " = '" + text +
+                 throw SettingsError(key + " = '" + trim(text) +
                                      "' is not true or false (nor 1 or 0, yes or no, on or off)");
              },
              [=] { return std::string(*value ? "true" : "false"); },

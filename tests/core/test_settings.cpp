@@ -60,6 +60,9 @@ TEST_F(Fixture, RefusesNonNumbers) {
   EXPECT_NE(error_of("box.count", "2.5").find("not a whole number"), std::string::npos);
   EXPECT_NE(error_of("other.seed", "-1").find("not a whole number"), std::string::npos);
   EXPECT_NE(error_of("box.flag", "maybe").find("not true or false"), std::string::npos);
+  // The value as read, without its blanks (it said "box.count = ' abc'").
+  EXPECT_NE(error_of("box.count", " abc").find("box.count = 'abc' is not a whole number"),
+            std::string::npos);
   // Hexadecimal, which strtod reads (0x10 was 16), is no physicist's number.
   EXPECT_NE(error_of("box.length", "0x1").find("not a finite number"), std::string::npos);
   EXPECT_NE(error_of("box.length", "0X1p1").find("not a finite number"), std::string::npos);
