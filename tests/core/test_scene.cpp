@@ -724,30 +724,21 @@ TEST(SceneCli, AStateBeyondTheRangeOfDoublesIsNotWritten) {
   const std::string in = scene_file("clogsim_scene_overflow.json", j).string();
   const fs::path out = fs::temp_directory_path() / "clogsim_scene_overflow_out.json";
   fs::remove(out);
-  testing::internal::CaptureStdout();
-  try {
-    simulate_command({in, "--until", "1e160", "--out", out.string()});
-    ADD_FAILURE() << "wrote an overflowed state";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("disk 0 has left the range of floating-point numbers"),
-              std::string::npos)
-        << e.what();
+  // Near the largest double (1e307) the stretches of the advance overflowed first (until * k =
+  // inf, an engine's refusal of t_end = inf); the command says what happened to the disk instead.
+  for (const char* until : {"1e160", "1e307"}) {
+    testing::internal::CaptureStdout();
+    try {
+      simulate_command({in, "--until", until, "--out", out.string()});
+      ADD_FAILURE() << "wrote an overflowed state at " << until;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("disk 0 has left the range of floating-point numbers"),
+                std::string::npos)
+          << e.what();
+    }
+    testing::internal::GetCapturedStdout();
+    EXPECT_FALSE(fs::exists(out)) << until;
   }
-  testing::internal::GetCapturedStdout();
-  EXPECT_FALSE(fs::exists(out));
-  // Near the largest double the stretches of the advance overflowed first (until * k = inf, an
-  // engine's refusal of t_end = inf); the command says what happened to the disk instead.
-  testing::internal::CaptureStdout();
-  try {
-    simulate_command({in, "--until", "1e307", "--out", out.string()});
-    ADD_FAILURE() << "wrote an overflowed state";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("disk 0 has left the range of floating-point numbers"),
-              std::string::npos)
-        << e.what();
-  }
-  testing::internal::GetCapturedStdout();
-  EXPECT_FALSE(fs::exists(out));
 }
 
 // ------------------------------------------------------------------------------------------------
