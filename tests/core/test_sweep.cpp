@@ -71,13 +71,13 @@ std::string deterministic_part(const fs::path& csv) {
 }
 
 /// Starts `clogsim ARGS...` (or `PROGRAM ARGS...` with a leading absolute path) with its output
-/// to `log`.
-pid_t spawn(std::vector<std::string> args, const fs::path& log) {
+/// to `log` (its standard output to `out` instead, if given).
+pid_t spawn(std::vector<std::string> args, const fs::path& log, const fs::path& out = {}) {
   if (args.empty() || args[0].front() != '/') args.insert(args.begin(), CLOGSIM_BIN);
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    dup2(fd, 1);
+    dup2(out.empty() ? fd : ::open(out.c_str(), O_WRONLY), 1);
     dup2(fd, 2);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -606,20 +606,7 @@ TEST(Sweep, AFullStandardOutputIsAnError) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"config"}, {"--help"}, {"sweep", "--help"}}) {
     fs::remove(log);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      const int out = ::open("/dev/full", O_WRONLY),
-                err = ::open(log.c_str(), O_WRONLY | O_CREAT, 0644);
-      dup2(out, 1);
-      dup2(err, 2);
-      std::vector<std::string> all = {CLOGSIM_BIN};
-      all.insert(all.end(), args.begin(), args.end());
-      std::vector<char*> argv;
-      for (auto& a : all) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
+    const pid_t pid = spawn(args, log, "/dev/full");
     const int status = wait_for(pid);
     EXPECT_EQ(status, 1) << args[0];
     EXPECT_NE(slurp(log).find("cannot write to the standard output"), std::string::npos)
