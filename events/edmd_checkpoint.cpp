@@ -316,9 +316,9 @@ void EdmdEngine::restore_state(const nlohmann::json& s) {
     const auto wall_live = s.at("wall_live").get<std::vector<bool>>();
     const auto corner_live = s.at("corner_live_walls").get<std::vector<int>>();
     const double time = s.at("time").get<double>();
-    check_indices(restored, heads, corner_live, queue, recent, s.at("lift_disk").get<int>(), time);
     const auto stamp = s.at("stamp").get<std::uint64_t>();
     const int lift_disk = s.at("lift_disk").get<int>();
+    check_indices(restored, heads, corner_live, queue, recent, lift_disk, time);
     const Vec2 lift_delta = vec(s.at("lift_delta"));
     const double stall_mark = s.at("stall_mark").get<double>();
     const auto stall_count = s.at("stall_count").get<long long>();
