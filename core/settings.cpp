@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -18,6 +19,26 @@ std::string trim(const std::string& s) {
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
+}
+
+std::string printable(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+std::string excerpt(const std::string& s, std::size_t max_bytes) {
+  return s.size() <= max_bytes ? s : s.substr(0, max_bytes) + "...";
 }
 
 std::string shortest_text(double v) {
@@ -147,7 +168,9 @@ void SettingsRegistry::add(const std::string& key, std::uint64_t* value, const s
                char* end = nullptr;
                errno = 0;
                const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
-               if (t.empty() || t[0] == '-' || end != t.c_str() + t.size() || errno == ERANGE)
+               // digits only: strtoull would also take a sign (and wrap "-1" to 2^64 - 1)
+               const bool digits = !t.empty() && std::isdigit(static_cast<unsigned char>(t[0]));
+               if (!digits || end != t.c_str() + t.size() || errno == ERANGE)
                  throw SettingsError(key + " = '" + t + "' is not a whole number in [0, 2^64)");
                *value = v;
              },
@@ -268,13 +291,14 @@ void SettingsRegistry::load_ini(const std::filesystem::path& file) {
     if (t.empty()) continue;
     const std::string where = file.string() + ":" + std::to_string(number) + ": ";
     if (t.front() == '[') {
-      if (t.back() != ']') throw SettingsError(where + "unclosed section header '" + t + "'");
+      if (t.back() != ']')
+        throw SettingsError(where + "unclosed section header '" + excerpt(t) + "'");
       section = trim(t.substr(1, t.size() - 2));
       continue;
     }
     const auto eq = t.find('=');
     if (eq == std::string::npos)
-      throw SettingsError(where + "expected 'name = value', got '" + t + "'");
+      throw SettingsError(where + "expected 'name = value', got '" + excerpt(t) + "'");
     const std::string name = trim(t.substr(0, eq));
     const std::string key = section.empty() ? name : section + "." + name;
     if (const auto [at, fresh] = seen.emplace(key, number); !fresh)

@@ -42,6 +42,13 @@ std::string shortest_text(double v);
 /// `s` without leading and trailing white space.
 std::string trim(const std::string& s);
 
+/// `s` safe to print on a terminal: control bytes other than line break and tab (an escape
+/// sequence in a binary file named as a config) as \xNN.
+std::string printable(const std::string& s);
+
+/// `s` quoted in a message: its first `max_bytes` bytes, then "..." if there were more.
+std::string excerpt(const std::string& s, std::size_t max_bytes = 80);
+
 /// Where an INI comment starts in `line`: the first '#' or ';' that begins the line or follows a
 /// space or tab; npos if none. (A string setting holding one is refused: config.ini could not
 /// hold it.)

@@ -88,16 +88,19 @@ int dispatch(const std::string& cmd, const std::vector<std::string>& args, const
       if (cmd == py) return clogsim::python_command(cmd, self_path(argv0), args);
     if (cmd == "clog-statics")  // tools/py/clog_statics.py
       return clogsim::python_command("clog_statics", self_path(argv0), args);
-    std::cerr << "clogsim: unknown command '" << cmd << "'\n\n" << kUsage;
+    std::cerr << "clogsim: unknown command '" << clogsim::printable(clogsim::excerpt(cmd))
+              << "'\n\n"
+              << kUsage;
     return 2;
   } catch (const clogsim::SettingsError& e) {
-    std::cerr << "clogsim: " << e.what() << "\n";
+    std::cerr << "clogsim: " << clogsim::printable(e.what()) << "\n";
     return 2;
   } catch (const boost::program_options::error& e) {
-    std::cerr << "clogsim " << cmd << ": " << e.what() << " (see clogsim " << cmd << " --help)\n";
+    std::cerr << "clogsim " << cmd << ": " << clogsim::printable(e.what()) << " (see clogsim "
+              << cmd << " --help)\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "clogsim: error: " << e.what() << "\n";
+    std::cerr << "clogsim: error: " << clogsim::printable(e.what()) << "\n";
     return 1;
   }
 }

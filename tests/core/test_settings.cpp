@@ -59,6 +59,10 @@ TEST_F(Fixture, RefusesNonNumbers) {
   EXPECT_NE(error_of("box.length", "nan").find("not a finite number"), std::string::npos);
   EXPECT_NE(error_of("box.count", "2.5").find("not a whole number"), std::string::npos);
   EXPECT_NE(error_of("other.seed", "-1").find("not a whole number"), std::string::npos);
+  // A seed is digits only: strtoull took "+5" as 5.
+  EXPECT_NE(error_of("other.seed", "+5").find("not a whole number"), std::string::npos);
+  EXPECT_NE(error_of("other.seed", "0x5").find("not a whole number"), std::string::npos);
+  EXPECT_EQ(seed, 7u);  // unchanged by the refused values
   EXPECT_NE(error_of("box.flag", "maybe").find("not true or false"), std::string::npos);
   // The value as read, without its blanks (it said "box.count = ' abc'").
   EXPECT_NE(error_of("box.count", " abc").find("box.count = 'abc' is not a whole number"),
@@ -87,6 +91,30 @@ TEST_F(Fixture, AnIniFileWithAByteOrderMarkIsRead) {
   r.load_ini(path);
   EXPECT_EQ(length, 3.5);
   std::filesystem::remove(path);
+}
+
+// A binary file given as a config (an executable, say): its first line was quoted whole in the
+// refusal, escape sequences and all. The refusal quotes 80 bytes; main prints it through
+// printable(), which escapes control bytes.
+TEST_F(Fixture, ABinaryLineIsQuotedShortAndPrintable) {
+  const auto path = std::filesystem::temp_directory_path() / "clogsim_settings_binary.ini";
+  const std::string line = std::string("\x7f") + "ELF\x1b[31m" + std::string(500, 'x');
+  std::ofstream(path, std::ios::binary) << line << "\n";
+  try {
+    r.load_ini(path);
+    ADD_FAILURE() << "a binary line was read as a setting";
+  } catch (const SettingsError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("got '" + line.substr(0, 80) + "...'"), std::string::npos) << what;
+    EXPECT_LT(what.size(), 200u);
+    const std::string shown = printable(what);
+    EXPECT_NE(shown.find("got '\\x7fELF\\x1b[31m"), std::string::npos) << shown;
+    for (const char c : shown) EXPECT_FALSE(c == '\x1b' || c == '\x7f');
+  }
+  std::filesystem::remove(path);
+  EXPECT_EQ(printable("a\tb\nc\rd"), "a\tb\nc\\x0dd");  // tab and line break stay
+  EXPECT_EQ(excerpt("abcdef", 3), "abc...");
+  EXPECT_EQ(excerpt("abc", 3), "abc");
 }
 
 TEST(SplitList, ATrailingCommaIsAnEmptyEntry) {
