@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 
+#include "core/run_output.hpp"
 #include "core/version.hpp"
 #include "tools/command_line.hpp"
 #include "tools/commands.hpp"
@@ -134,6 +135,8 @@ int run_command(const std::vector<std::string>& args) {
   // A new run into the folder of another would replace its files (hours of an edmd run) and
   // leave those it does not write (a trajectory.xyz from a run with frames) beside its own.
   // Continuing it is offered only where there is something to continue from (an edmd checkpoint).
+  // (made first, so that a name the file system refuses, too long say, is named as run.out's)
+  if (resume.empty()) prepare_output_folder(out, "run.out");
   if (resume.empty())
     for (const char* f : {"config.ini", "summary.json", "egress.csv"})
       if (fs::exists(out / f))

@@ -258,6 +258,17 @@ TEST(BadInput, UnwritableOutputFolder) {
         << e.what();
   }
   fs::remove(file);
+  // A name the file system refuses: it gave the raw "filesystem error: status: File name too
+  // long" (rc 1) before the folder was made through the same check.
+  const fs::path too_long = fs::temp_directory_path() / std::string(300, 'a');
+  try {
+    run_command({"--out", too_long.string(), "--quiet"});
+    ADD_FAILURE() << "accepted a 300-character folder name";
+  } catch (const SettingsError& e) {
+    EXPECT_NE(std::string(e.what()).find("' cannot be created: File name too long"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BadInput, BadEngineAndMissingConfig) {
