@@ -56,7 +56,7 @@ RunWriter::RunWriter(const std::filesystem::path& dir, const Experiment& experim
   arches_ = std::fopen((dir_ / "arches.jsonl").c_str(), mode);
   if (!egress_ || !arches_)
     throw std::runtime_error("cannot create output files in " + dir_.string());
-  if (!append_to_files) append(egress_, "t,id,species\n");
+  if (!append_to_files) append(egress_, "egress.csv", "t,id,species\n");
 }
 
 RunWriter::~RunWriter() {
@@ -76,7 +76,7 @@ void RunWriter::on_exit(const ExitRecord& e) {
   // exact, and rounding them here would make ties out of distinct exits.
   char t[32];
   const auto end = std::to_chars(t, t + sizeof t, e.time).ptr;
-  append(egress_,
+  append(egress_, "egress.csv",
          std::string(t, end) + "," + std::to_string(e.id) + "," + species_name(e.species) + "\n");
 }
 
@@ -135,7 +135,7 @@ void RunWriter::on_arch(const ArchRecord& a) {
     all.push_back(std::move(disk));
   }
   j["all"] = all;
-  append(arches_, j.dump() + "\n");
+  append(arches_, "arches.jsonl", j.dump() + "\n");
 }
 
 void RunWriter::on_progress(const ExperimentProgress&) {

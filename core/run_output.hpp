@@ -50,7 +50,9 @@ class RunWriter final : public ExperimentObserver {
   void write_summary();
 
  private:
-  void append(std::FILE* f, const std::string& line) { append_line(f, line, dir_.string()); }
+  void append(std::FILE* f, const char* name, const std::string& line) {
+    append_line(f, line, (dir_ / name).string());
+  }
   std::filesystem::path dir_;
   const Experiment& experiment_;
   std::function<nlohmann::json()> summary_;

@@ -191,6 +191,21 @@ TEST(ArchAngles, RunWriterRecordsTheAnglesAndEveryDisk) {
   EXPECT_TRUE(k["branch_angles_deg"].empty());
   EXPECT_FALSE(k["weak"].get<bool>());
   EXPECT_EQ(k["all"].size(), 10u);
+
+  // A full disk: the error names the file, not only its folder ("write error in DIR").
+  if (::access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no /dev/full here";
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_symlink("/dev/full", dir / "arches.jsonl");
+  try {
+    RunWriter w(dir, ex, [] { return nlohmann::json::object(); });
+    w.on_arch(rec);
+    ADD_FAILURE() << "an arch written to /dev/full";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("write error in " + (dir / "arches.jsonl").string()),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
