@@ -613,6 +613,23 @@ nlohmann::json scene_result_json(const Scene& scene, const Engine& engine) {
                              {"kinetic_term", kinetic_term}};
     }
   }
+  // A disk carried beyond the reach that read_scene allows: say so, since the README promises
+  // that an output reads back as a scene.
+  if (!scene.disks.empty()) {
+    double min_radius = scene.disks[0].radius;
+    for (const DiskProperties& p : scene.disks) min_radius = std::min(min_radius, p.radius);
+    const double reach = kReachInSmallestRadii * min_radius;
+    int far = 0, first = -1;
+    for (std::size_t i = 0; i < states.size(); ++i)
+      if (std::abs(states[i].position.x()) > reach || std::abs(states[i].position.y()) > reach) {
+        if (far++ == 0) first = static_cast<int>(i);
+      }
+    if (far > 0)
+      notes.push_back(std::to_string(far) + " disk" + (far > 1 ? "s lie" : " lies") +
+                      " more than " + fmt(reach) + " m (1e6 times the smallest radius) from the " +
+                      "origin (the first: disk " + std::to_string(first) +
+                      "): read back as a scene, this output would be refused");
+  }
   if (!notes.empty()) j["notes"] = notes;
   return j;
 }

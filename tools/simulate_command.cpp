@@ -174,6 +174,9 @@ int simulate_command(const std::vector<std::string>& args) {
                  "slower than the physics says; a shorter box2d.time_step raises the caps\n",
                  c["capped"].get<long long>());
   const nlohmann::json result = scene_result_json(scene, *engine);
+  if (result.contains("notes"))
+    for (const auto& note : result["notes"])
+      std::fprintf(stderr, "clogsim simulate: note: %s\n", note.get<std::string>().c_str());
   const std::string text = result.dump(2) + "\n";
   if (out.empty()) {
     std::cout << text << std::flush;

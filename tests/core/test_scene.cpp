@@ -805,6 +805,25 @@ TEST(ScenePressure, KineticPlusVirialOverTwoTOverTheArea) {
   EXPECT_NE(c["notes"].dump().find("virial"), std::string::npos);
 }
 
+// A disk carried beyond 1e6 smallest radii from the origin (vx = 1e8 m/s for 0.1 s put one at
+// x = 1e7 m): the output says it would not read back, and indeed it does not.
+TEST(SceneOutput, ADiskBeyondTheReachIsNotedAsNotReadableBack) {
+  const Scene s = parse_scene(base_scene().dump());
+  std::vector<DiskState> st = s.initial;
+  FakeEngine near(st, json::object(), 1.0);
+  EXPECT_FALSE(scene_result_json(s, near).contains("notes"));
+  // the smallest radius is 0.026 m: the reach is 26000 m
+  st[2].position = Vec2(-26001.0, 0.4);
+  FakeEngine far(st, json::object(), 1.0);
+  const json out = scene_result_json(s, far);
+  ASSERT_TRUE(out.contains("notes"));
+  EXPECT_NE(out["notes"].dump().find("1 disk lies more than 26000 m"), std::string::npos)
+      << out["notes"].dump();
+  EXPECT_NE(out["notes"].dump().find("(the first: disk 2)"), std::string::npos);
+  EXPECT_NE(refusal_of_text(out.dump()).find("disk 2 lies more than 26000 m"), std::string::npos)
+      << refusal_of_text(out.dump());
+}
+
 TEST(ScenePressure, PeriodicPositionsAreWrittenInsideTheBox) {
   const Scene s = parse_scene(periodic_scene().dump());
   std::vector<DiskState> st = s.initial;
