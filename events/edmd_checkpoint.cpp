@@ -222,7 +222,23 @@ void EdmdEngine::check_indices(const std::vector<Disk>& disks, const std::vector
   if (!disk_or_none(lift_disk)) refuse("the lifted disk is " + std::to_string(lift_disk));
 }
 
+// A state that passes every check of read_state can still hold disks inside one another or a
+// wall (a checkpoint edited on purpose, its checksum made to match). The engine leaves overlaps
+// of round-off only (3.8e-12 of a radius at most in the sweeps of validation/paper/), so 1e-6 of
+// the smaller radius is damage, not physics.
 void EdmdEngine::restore_state(const nlohmann::json& s) {
+  constexpr double kDamagedOverlap = 1e-6;
+  const nlohmann::json before = save_state();
+  read_state(s);
+  const std::string overlap = first_overlap(true, kDamagedOverlap);
+  if (overlap.empty()) return;
+  read_state(before);
+  throw std::invalid_argument("EdmdEngine::restore_state: in the state, " + overlap +
+                              " (more than 1e-6 of the smaller radius): not a state of this "
+                              "engine");
+}
+
+void EdmdEngine::read_state(const nlohmann::json& s) {
   auto refuse = [](const std::string& what) {
     throw std::invalid_argument("EdmdEngine::restore_state: " + what);
   };

@@ -49,7 +49,8 @@ class EdmdEngine final : public Engine {
   /// doubles) rather than as JSON text.
   nlohmann::json save_state() const override;
   /// Replace this engine's state by `state` from save_state() of an engine built from the same
-  /// scene with the same settings; throws std::invalid_argument naming what does not match.
+  /// scene with the same settings; throws std::invalid_argument naming what does not match (a
+  /// refused state leaves the engine as it was).
   void restore_state(const nlohmann::json& state) override;
   /// Extra (EDMD only): kinetic + gravitational potential energy of all disks at time() [J],
   /// potential measured from y = 0 along -gravity.
@@ -173,6 +174,9 @@ class EdmdEngine final : public Engine {
   void wake(int i, std::vector<int>& woken);
   void stall_guard(const Event& ev);
   void check_overlaps(const Event& ev) const;
+  // The first overlap deeper than `tolerance` times the smaller radius, described ("" if none):
+  // among the disks that can have moved since the last check, or among all of them.
+  std::string first_overlap(bool every_disk, double tolerance) const;
   std::string describe_event(const Event& ev) const;
 
   EdmdSettings settings_;
@@ -215,6 +219,7 @@ class EdmdEngine final : public Engine {
   static constexpr int kRecentEvents = 16;
   std::array<Event, kRecentEvents> recent_{};  // ring buffer: the last events executed
   long long recent_count_ = 0;                 // events ever put in it
+  void read_state(const nlohmann::json& s);    // restore_state but the overlap check
   void check_indices(const std::vector<Disk>& disks, const std::vector<int>& heads,
                      const std::vector<int>& corner_live, const EventQueue& queue,
                      const std::array<Event, kRecentEvents>& recent, int lift_disk,

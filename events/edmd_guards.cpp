@@ -132,32 +132,39 @@ std::string EdmdEngine::describe_event(const Event& ev) const {
 // only the "moving" disks (awake, or asleep since this instant) are scanned, each against every
 // neighbour and its walls: the cost follows the awake disks, not all of them.
 void EdmdEngine::check_overlaps(const Event& ev) const {
+  const std::string overlap = first_overlap(false, kOverlapTolerance);
+  if (!overlap.empty())
+    throw std::logic_error("EdmdEngine (validate): " + overlap + " after " + describe_event(ev) +
+                           ".");
+}
+
+std::string EdmdEngine::first_overlap(bool every_disk, double tolerance) const {
   const int n = static_cast<int>(disks_.size());
-  auto moving = [&](const Disk& d) { return !d.asleep || d.t == time_; };
-  for (int i = 0; i < n; ++i) {
+  auto moving = [&](const Disk& d) { return every_disk || !d.asleep || d.t == time_; };
+  std::string found;
+  for (int i = 0; i < n && found.empty(); ++i) {
     const Disk& a = disks_[i];
     if (!moving(a)) continue;
     const Vec2 p = position_at(a, time_);
     for_neighbour_disks(a.cell, [&](int j) {
-      if (j == i) return;
+      if (j == i || !found.empty()) return;
       const Disk& b = disks_[j];
       if (j < i && moving(b)) return;  // checked from j
       const double dist = min_image(p - position_at(b, time_)).norm();
       const double overlap = a.radius + b.radius - dist;
-      if (overlap > kOverlapTolerance * std::min(a.radius, b.radius))
-        throw std::logic_error("EdmdEngine (validate): disks " + std::to_string(i) + " and " +
-                               std::to_string(j) + " overlap by " + fmt(overlap) + " m after " +
-                               describe_event(ev) + ".");
+      if (overlap > tolerance * std::min(a.radius, b.radius))
+        found = "disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap by " +
+                fmt(overlap) + " m";
     });
     for (int w : cells_[a.cell].walls) {
-      if (!wall_live_[w]) continue;
+      if (!wall_live_[w] || !found.empty()) continue;
       const double overlap = a.radius - distance(walls_[w].segment, p);
-      if (overlap > kOverlapTolerance * a.radius)
-        throw std::logic_error("EdmdEngine (validate): disk " + std::to_string(i) +
-                               " overlaps wall " + std::to_string(w) + " by " + fmt(overlap) +
-                               " m after " + describe_event(ev) + ".");
+      if (overlap > tolerance * a.radius)
+        found = "disk " + std::to_string(i) + " overlaps wall " + std::to_string(w) + " by " +
+                fmt(overlap) + " m";
     }
   }
+  return found;
 }
 
 }  // namespace clogsim

@@ -205,6 +205,39 @@ TEST(EdmdCheckpoint, StateThatDoesNotFitIsRefused) {
   }
 }
 
+// Disks inside one another or inside a wall, in a state that passes every other check (a
+// checkpoint edited on purpose, its checksum made to match): refused, naming them, and the engine
+// left as it was. Round-off overlaps (1e-9 of a radius here) are a state the engine can leave.
+TEST(EdmdCheckpoint, OverlapsInAStateAreRefused) {
+  Scene s = test::box_scene(1.0, 1.0);  // floor y = 0, walls x = 0 and x = 1
+  test::add_disk(s, 0.05, Vec2(0.3, 0.5));
+  test::add_disk(s, 0.05, Vec2(0.5, 0.5));
+  EdmdSettings set;
+  set.cell_factor = 20.0;  // one cell of 2 m: the edited disks stay in their cell
+  EdmdEngine eng(s, set);
+  eng.advance(0.01);  // both in free fall, side by side
+  const nlohmann::json state = eng.save_state();
+  ASSERT_EQ(refusal(s, set, state), "accepted");
+  const double x0 = state["disks"][0]["pos"][0].get<double>();
+  auto with_x = [&](int disk, double x) {
+    nlohmann::json edited = state;
+    edited["disks"][disk]["pos"][0] = x;
+    return refusal(s, set, edited);
+  };
+  EXPECT_NE(with_x(1, x0 + 0.095).find("in the state, disks 0 and 1 overlap by 0.004999"),
+            std::string::npos)
+      << with_x(1, x0 + 0.095);
+  EXPECT_EQ(with_x(1, x0 + 0.1 - 5e-11), "accepted");  // 1e-9 of the radius
+  EXPECT_NE(with_x(0, 0.04).find("disk 0 overlaps wall 1 by 0.01"), std::string::npos)
+      << with_x(0, 0.04);
+  EdmdEngine fresh(s, set);
+  const nlohmann::json before = fresh.save_state();
+  nlohmann::json bad = state;
+  bad["disks"][1]["pos"][0] = x0 + 0.05;
+  EXPECT_THROW(fresh.restore_state(bad), std::invalid_argument);
+  EXPECT_EQ(fresh.save_state(), before);
+}
+
 // A damaged state whose indices do not fit the scene is refused with a message, before it can
 // crash the engine (an index out of range) or hang it (a cell list with a cycle).
 TEST(EdmdCheckpoint, DamagedIndicesAreRefused) {
