@@ -404,6 +404,15 @@ class DrawInputTest(unittest.TestCase):
             self.refused(MOVIE, self.run, option, value, "--out", mp4, says=says)
             self.assertFalse(os.path.exists(mp4))
 
+    def test_a_movie_without_a_known_extension_is_refused_before_any_frame(self):
+        # (ffmpeg found no container for "m" or "" and failed, status 1, once the frames were
+        # being rendered)
+        for out in (os.path.join(self.tmp.name, "m"), "", os.path.join(self.tmp.name, "m.webm")):
+            self.refused(MOVIE, self.run, "--out", out,
+                         says=f"--out {out or repr('')}: give a file name ending in .mp4, .m4v, "
+                              ".mov, .mkv (a movie) or .png (one frame)")
+            self.assertFalse(out and os.path.exists(out), out)
+
     def test_damaged_files_of_the_run_are_refused_naming_them(self):
         import trajectory
         good = {}
@@ -621,6 +630,35 @@ class AnalyzeTest(unittest.TestCase):
             self.assertFalse(os.path.exists(os.path.join(self.dir, "report.md")), args)
         self.assertEqual(run_tool(ANALYZE, self.dir, "--survival-r", "1", "--chi", "0")
                          .returncode, 0)
+
+    def test_a_comma_list_with_an_empty_entry_is_refused(self):
+        # ("0,,0.4" was read as 0,0.4, the empty entry skipped without a word)
+        for text in ("0,,0.4", "0,0.4,", ",0.4", "0, ,0.4"):
+            with self.assertRaises(ValueError) as e:
+                cd.parse_float_list(text, "--survival-chi")
+            self.assertEqual(str(e.exception),
+                             f"--survival-chi: '{text}' has an empty entry: give a comma list")
+            res = run_tool(ANALYZE, self.dir, "--survival-chi", text)
+            self.assertEqual(res.returncode, 2, text)
+            self.assertIn(f"--survival-chi: '{text}' has an empty entry", res.stderr)
+            self.assertFalse(os.path.exists(os.path.join(self.dir, "report.md")), text)
+        self.assertEqual(cd.parse_float_list(" 0, 0.2 ,0.4 ", "--survival-chi"), [0, 0.2, 0.4])
+
+    def test_a_row_of_an_unknown_engine_is_refused_naming_its_line(self):
+        # (a box3d row was analysed as one more engine, with figures of its own)
+        path = os.path.join(self.dir, "results.csv")
+        rows = make_sweep(self.dir)
+        rows.append(write_run(self.dir, "box3d", 1.0, 0.0, 0, 1.6, 1.6, 3, 0.0))
+        write_results(self.dir, rows)
+        says = f"{path}, line 11: unknown engine 'box3d' (clogsim's engines are box2d, edmd)"
+        with self.assertRaises(cd.DataError) as e:
+            cd.load_sweep(self.dir)
+        self.assertEqual(str(e.exception), says)
+        res = run_tool(ANALYZE, self.dir)
+        self.assertEqual(res.returncode, 2, res.stderr)
+        self.assertIn(says, res.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "report.md")))
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "figures")))
 
     def test_a_run_without_arches_adds_nothing_to_the_added_disks_per_arch(self):
         # clogsim leaves added_per_arch empty (0 / 0) for a run that removed no arch; with its
@@ -984,6 +1022,11 @@ class CrosscheckTest(unittest.TestCase):
             out + ["--r", "0.4", "--chi", "0.4", "--realizations", "2", "--set", "sweep.x=1"],
             out + ["--r", "0.4", "--chi", "0.4", "--realizations", "2", "--jobs", "0"],
             out + ["--report-only", "--engines", "box2d"],
+            # an empty entry (skipped without a word: the sweep was run, /bin/false, status 1)
+            out + ["--r", "0.4,,1", "--chi", "0.4", "--realizations", "2"],
+            out + ["--r", "0.4", "--chi", "0,0.4,", "--realizations", "2"],
+            out + ["--r", "0.4", "--chi", "0.4", "--realizations", "2", "--engines",
+                   "box2d,,edmd"],
         ]
         for args in bad:
             res = run_tool(CROSSCHECK, *args, env={"CLOGSIM_BIN": "/bin/false"})

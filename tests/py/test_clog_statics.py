@@ -293,6 +293,26 @@ class ClogRecordTest(unittest.TestCase):
         self.assertIn(f"--csv {missing}: the folder", err)
         self.assertNotIn("Traceback", err)
 
+    def test_main_refuses_a_rho_or_rest_speed_out_of_range(self):
+        # Neither was checked: a NaN or negative --rest-speed took no disk at rest and a negative
+        # --rho was weighed (exit status 0), a NaN or infinite --rho stopped in linprog with a
+        # traceback.
+        self.squeeze()
+        rho = "a rolling resistance (a tangent), finite and 0 or more"
+        for option, value, says in (("--rho", "nan", rho), ("--rho", "inf", rho),
+                                    ("--rho", "-1", rho),
+                                    ("--rest-speed", "nan", "a speed in m/s, 0 or more"),
+                                    ("--rest-speed", "-1", "a speed in m/s, 0 or more")):
+            status, out, err = self.main(self.dir, option, value)
+            self.assertEqual((status, out), (2, ""), (option, value, err))
+            self.assertIn(f"{option} {value}: {says}", err)
+            self.assertNotIn("Traceback", err)
+        # 0 is meaningful for both (torques balanced exactly; the engine's sleepers), and so is
+        # an infinite rest speed (every disk at rest, box2d's default)
+        for option, value in (("--rho", "0"), ("--rest-speed", "0"), ("--rest-speed", "inf")):
+            status, out, err = self.main(self.dir, option, value)
+            self.assertEqual(status, 0, (option, value, err))
+
     def test_a_damaged_config_or_record_is_refused_naming_it(self):
         # A config.ini of one line 'garbage' was read as the defaults (another silo, another
         # friction: other answers, exit status 0); a record without "all" was a KeyError.

@@ -38,7 +38,8 @@ many need a residual (and the sum of all residuals in units of one large disk's 
 many of the arch's disks move and how many need a residual, and the largest residual of an arch
 disk (over its weight) by the second and the third problem.
 
-Exit status 2 for bad input: a --gap outside [0, 1], a --csv that cannot be written, a run file
+Exit status 2 for bad input: a --gap outside [0, 1], a --rho that is negative or not finite, a
+--rest-speed that is negative or NaN, a --csv that cannot be written, a run file
 that cannot be read (a config.ini line that is not name = value, a record of arches.jsonl
 without its time or its disks).
 """
@@ -219,12 +220,21 @@ def clog_rows(run, gap, rho, rest_speed=None):
 
 
 def option_problem(a):
-    """Why --gap or --csv cannot be used, or None: checked before any clog is weighed (a NaN or
-    negative gap found no contact and every arch unbalanced; a --csv into a missing folder
-    failed after the table was printed)."""
+    """Why --gap, --rho, --rest-speed or --csv cannot be used, or None: checked before any clog
+    is weighed (a NaN or negative gap found no contact and every arch unbalanced; a NaN or
+    negative rest speed took no disk at rest; a negative rho weighed a torque balance that no
+    contact can give, a NaN or infinite one stopped in linprog with a traceback; a --csv into a
+    missing folder failed after the table was printed)."""
     from draw import output_problem
     if not 0 <= a.gap <= 1:  # (NaN fails this too)
         return f"--gap {a.gap:g}: a fraction of the smaller radius, from 0 to 1"
+    # rho is tan(edmd.support_angle), an angle the engine takes finite and >= 0 (0: the torques
+    # balance exactly); a rest speed of 0 is the engine's sleepers, inf every disk (box2d's).
+    if not 0 <= a.rho < math.inf:
+        return f"--rho {a.rho:g}: a rolling resistance (a tangent), finite and 0 or more"
+    if a.rest_speed is not None and not a.rest_speed >= 0:
+        return (f"--rest-speed {a.rest_speed:g}: a speed in m/s, 0 or more (0: exactly at rest, "
+                "inf: every disk)")
     if a.csv and (problem := output_problem(a.csv)):
         return f"--csv {a.csv}: {problem}"
     return None

@@ -76,6 +76,10 @@ class NoFinishedRuns(DataError):
     """A sweep folder whose results.csv has no row yet (its sweep is still running)."""
 
 
+# The contact engines clogsim runs (run.engine, tools/configuration.cpp): a results.csv row of
+# any other engine is refused (it was analysed as one more engine, with figures of its own).
+ENGINES = ("box2d", "edmd")
+
 RESULT_COLUMNS = ("engine", "r", "chi", "realization", "seed", "Q", "Q_tilde", "exits_original",
                   "exits_added", "arches_removed", "added_per_arch", "wall_seconds", "events")
 _FLOAT_COLUMNS = ("r", "chi", "Q", "Q_tilde", "added_per_arch", "wall_seconds")
@@ -193,7 +197,8 @@ def index_run_folders(runs_dir: str) -> dict:
 def load_sweep(directory: str) -> list[Run]:
     """The runs of a sweep folder (results.csv joined with the run folders).
 
-    Raises DataError for a missing folder, a missing or empty results.csv, or missing columns."""
+    Raises DataError for a missing folder, a missing or empty results.csv, missing columns, or
+    a row of an engine clogsim does not have (ENGINES)."""
     if not os.path.isdir(directory):
         raise DataError(f"{directory}: no such folder")
     path = os.path.join(directory, "results.csv")
@@ -238,6 +243,9 @@ def load_sweep(directory: str) -> list[Run]:
             raise DataError(f"{path}, line {n}: {e}") from None
         if not values["engine"] or values["realization"] is None:
             raise DataError(f"{path}, line {n}: no engine or realization")
+        if values["engine"] not in ENGINES:
+            raise DataError(f"{path}, line {n}: unknown engine '{values['engine']}' (clogsim's "
+                            f"engines are {', '.join(ENGINES)})")
         run = Run(**values)
         run.folder = folders.get(key(run.engine, run.r, run.chi, run.realization))
         runs.append(run)
@@ -523,11 +531,22 @@ def fmt_g(x) -> str:
     return f"{x:g}"
 
 
-def parse_float_list(text: str, name: str) -> list[float]:
-    """'0.2, 0.4,1' -> [0.2, 0.4, 1.0]; ValueError naming `name` otherwise."""
-    items = [s.strip() for s in text.split(",") if s.strip()]
-    if not items:
+def split_list(text: str, name: str) -> list[str]:
+    """The trimmed entries of the comma list `text`, the value of option `name` (named in the
+    errors): ValueError for an empty list or an empty entry ('0,,1', '0,1,'), as the C++
+    split_list (core/settings.cpp) refuses them."""
+    if not text.strip():
         raise ValueError(f"{name}: empty list")
+    items = [s.strip() for s in text.split(",")]
+    if "" in items:
+        raise ValueError(f"{name}: '{text}' has an empty entry: give a comma list")
+    return items
+
+
+def parse_float_list(text: str, name: str) -> list[float]:
+    """'0.2, 0.4,1' -> [0.2, 0.4, 1.0]; ValueError naming `name` otherwise (also for an empty
+    entry: split_list)."""
+    items = split_list(text, name)
     out = []
     for s in items:
         try:

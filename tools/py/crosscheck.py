@@ -331,7 +331,7 @@ def survival_figure(results, engines, figures_dir, runs):
     return cd.save_figure(fig, figures_dir, "crosscheck_survival")
 
 
-ENGINES = ("box2d", "edmd")
+ENGINES = cd.ENGINES
 
 
 def read_sweep_ini(directory):
@@ -574,7 +574,10 @@ def parse_args(argv):
                         "engine's realizations run elsewhere; it must be the same experiment "
                         "(settings, seeds), and no run may be in two folders")
     args = p.parse_args(argv)
-    args.engines = [e.strip() for e in args.engines.split(",") if e.strip()]
+    try:
+        args.engines = cd.split_list(args.engines, "--engines")
+    except ValueError as e:
+        p.error(str(e))
     if len(args.engines) != 2 or args.engines[0] == args.engines[1]:
         p.error("--engines: give two different engines, e.g. box2d,edmd")
     if args.resamples < 100:

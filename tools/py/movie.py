@@ -18,7 +18,8 @@ of the same layout.
 
 Exit status 2 for bad input: a missing run folder, a run without trajectory or frames, a
 damaged file of a run, --from after --to, a range outside the frames, runs with different frame
-intervals, --fps, --crf, --height or --ylim out of range; 1 if ffmpeg is missing or fails.
+intervals, an --out not ending in .mp4, .m4v, .mov, .mkv or .png, --fps, --crf, --height or
+--ylim out of range; 1 if ffmpeg is missing or fails.
 """
 
 from __future__ import annotations
@@ -39,6 +40,11 @@ from trajectory import TrajectoryError, load_run  # noqa: E402
 import numpy as np  # noqa: E402
 
 EPS = 1e-6  # [s] frame times are compared to this tolerance
+# The containers ffmpeg writes this H.264 stream into, found by the file name's extension (an
+# --out without one, or "", failed in ffmpeg only once the frames were being rendered; .webm and
+# .gif take no H.264), and the still.
+MOVIE_EXTENSIONS = (".mp4", ".m4v", ".mov", ".mkv")
+STILL_EXTENSION = ".png"
 
 
 class UserError(Exception):
@@ -139,7 +145,11 @@ def select(args):
 def render(args) -> str:
     if problem := draw.output_problem(args.out):
         raise UserError(f"--out {args.out}: {problem}")
-    still = args.out.lower().endswith(".png")
+    if not args.out.lower().endswith(MOVIE_EXTENSIONS + (STILL_EXTENSION,)):
+        raise UserError(f"--out {args.out or repr('')}: give a file name ending in "
+                        f"{', '.join(MOVIE_EXTENSIONS)} (a movie) or {STILL_EXTENSION} (one "
+                        "frame)")
+    still = args.out.lower().endswith(STILL_EXTENSION)
     if still:
         # One frame of the movie as a PNG (lossless, no ffmpeg): the frame at --from.
         if args.t_from is None:
@@ -247,7 +257,8 @@ def main(argv=None) -> int:
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders with trajectory.xyz")
     p.add_argument("--out", required=True, metavar="FILE.mp4",
-                   help="the movie (or FILE.png: the one frame at --from)")
+                   help="the movie: .mp4, .m4v, .mov or .mkv (or FILE.png: the one frame at "
+                        "--from)")
     p.add_argument("--fps", type=float, default=25.0,
                    help="movie frames per second, 0.001 to 1000 (25)")
     p.add_argument("--from", dest="t_from", type=float, metavar="T", help="first time [s]")
