@@ -206,6 +206,10 @@ class SurvivalTest(unittest.TestCase):
                 json.dump({"duration": 20.0, "complete": True}, f)
             self.assertEqual(cd.long_clogs(folder), (5, 2))
             self.assertEqual(cd.long_clogs(folder, at_least=2.5), (3, 0))
+            long = [(n, k) for n, k in cd.clog_intervals(folder) if n >= 1.0]
+            self.assertEqual(long, [(2.0, "exit"), (5.0, "rule"), (1.2, "exit"), (5.0, "rule"),
+                                    (5.0, "rule")])
+            self.assertEqual(len(cd.clog_intervals(folder)), 10)  # 7 exits, 3 firings
             self.assertAlmostEqual(cd.flowing_rate(folder), 3 / 0.65, places=12)
             write_run(d, "edmd", 0.4, 0.4, 0, 1, 1, 0, 0, exits=[(2.0, "original")])
             self.assertTrue(math.isnan(cd.flowing_rate(folder)))

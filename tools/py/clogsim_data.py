@@ -321,22 +321,26 @@ def original_gaps(folder: str):
     return np.round(np.diff(t), 9) if t.size >= 2 else np.zeros(0)
 
 
-def long_clogs(folder: str, at_least: float = 1.0):
-    """(clogs of at least `at_least` s, how many of them an exit ended) in one run. A clog is an
-    interval of the clog clock: between consecutive instants among the exits (either species) and
-    the firings of the clog rule (clog_rule_times), its length rounded to 1 ns as the gaps are.
-    One an exit ended broke by itself, under the kicks; the others were ended by the rule (the
-    arch removed). The stretch after the last of those instants, cut by the end of the run, is
-    not counted."""
+def clog_intervals(folder: str):
+    """The intervals of the clog clock in one run, as (length [s], ended by "exit" or "rule"):
+    between consecutive instants among the exits (either species) and the firings of the clog
+    rule (clog_rule_times), lengths rounded to 1 ns as the gaps are. One an exit ended broke by
+    itself, under the kicks; the others were ended by the rule (the arch removed). The stretch
+    after the last of those instants, cut by the end of the run, is not included."""
     t, _ = read_egress(folder)
     ends = sorted([(x, "exit") for x in t] + [(x, "rule") for x in clog_rule_times(folder)])
-    long, broke, last = 0, 0, 0.0
+    out, last = [], 0.0
     for x, kind in ends:
-        if round(x - last, 9) >= at_least:
-            long += 1
-            broke += kind == "exit"
+        out.append((round(x - last, 9), kind))
         last = x
-    return long, broke
+    return out
+
+
+def long_clogs(folder: str, at_least: float = 1.0):
+    """(clogs of at least `at_least` s, how many of them an exit ended) in one run: the
+    intervals of clog_intervals that long."""
+    long = [kind for length, kind in clog_intervals(folder) if length >= at_least]
+    return len(long), long.count("exit")
 
 
 def flowing_rate(folder: str) -> float:
