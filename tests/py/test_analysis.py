@@ -1031,6 +1031,9 @@ class CrosscheckTest(unittest.TestCase):
             out + ["--r", "0.4", "--chi", "0,0.4,", "--realizations", "2"],
             out + ["--r", "0.4", "--chi", "0.4", "--realizations", "2", "--engines",
                    "box2d,,edmd"],
+            # an engine clogsim does not have (the sweep refused it only once started)
+            out + ["--r", "0.4", "--chi", "0.4", "--realizations", "2", "--engines",
+                   "box2d,box3d"],
         ]
         for args in bad:
             res = run_tool(CROSSCHECK, *args, env={"CLOGSIM_BIN": "/bin/false"})

@@ -580,6 +580,9 @@ def parse_args(argv):
         p.error(str(e))
     if len(args.engines) != 2 or args.engines[0] == args.engines[1]:
         p.error("--engines: give two different engines, e.g. box2d,edmd")
+    if unknown := [e for e in args.engines if e not in ENGINES]:
+        p.error(f"--engines: unknown engine '{unknown[0]}' (clogsim's engines are "
+                f"{', '.join(ENGINES)})")
     if args.resamples < 100:
         p.error("--resamples: at least 100")
     if args.report_only:
