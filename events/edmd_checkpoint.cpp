@@ -184,6 +184,25 @@ void EdmdEngine::check_indices(const std::vector<Disk>& disks, const std::vector
   }
   for (int k = 0; k < n; ++k)
     if (!listed[k]) refuse("disk " + std::to_string(k) + " is in no cell list");
+  // Each disk where its cell is (the overlap scan of restore_state and every prediction look
+  // only at the cells around a disk's own): within round-off of the cell's bounds, except beyond
+  // an outer edge of a grid without periodic images, where no crossing is predicted.
+  for (int k = 0; k < n; ++k) {
+    const Disk& d = disks[k];
+    const Vec2 p = position_at(d, time);
+    const int cx = d.cell % nx_, cy = d.cell / nx_;
+    const Vec2 lo(grid_origin_.x() + cx * cell_size_.x(), grid_origin_.y() + cy * cell_size_.y());
+    const Vec2 slack = 1e-9 * cell_size_;
+    const bool open_lo_x = !periodic_ && cx == 0, open_hi_x = !periodic_ && cx == nx_ - 1;
+    const bool open_lo_y = !periodic_ && cy == 0, open_hi_y = !periodic_ && cy == ny_ - 1;
+    if ((!open_lo_x && p.x() < lo.x() - slack.x()) ||
+        (!open_hi_x && p.x() > lo.x() + cell_size_.x() + slack.x()) ||
+        (!open_lo_y && p.y() < lo.y() - slack.y()) ||
+        (!open_hi_y && p.y() > lo.y() + cell_size_.y() + slack.y()) || !std::isfinite(p.x()) ||
+        !std::isfinite(p.y()))
+      refuse("disk " + std::to_string(k) + " at (" + fmt(p.x()) + ", " + fmt(p.y()) +
+             ") at t = " + fmt(time) + " is not in its cell " + std::to_string(d.cell));
+  }
   for (std::size_t c = 0; c < corner_live.size(); ++c)
     if (corner_live[c] < 0 || corner_live[c] > static_cast<int>(walls_.size()))
       refuse("corner " + std::to_string(c) + " has " + std::to_string(corner_live[c]) +

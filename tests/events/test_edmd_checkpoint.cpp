@@ -271,6 +271,14 @@ TEST(EdmdCheckpoint, DamagedIndicesAreRefused) {
                    }),
                    "is broken at disk 0"));
   EXPECT_TRUE(says(changed([&](auto& b) { b["heads"][cell] = -1; }), "is in no cell list"));
+  // A disk moved away from its cell (0.3 m, a few cells, towards the middle of the silo).
+  const double x = state["disks"][head]["pos"][0].get<double>();
+  EXPECT_TRUE(
+      says(changed([&](auto& b) { b["disks"][head]["pos"][0] = x > 0 ? x - 0.3 : x + 0.3; }),
+           "disk " + std::to_string(head) + " at ("));
+  EXPECT_TRUE(
+      says(changed([&](auto& b) { b["disks"][head]["pos"][0] = x > 0 ? x - 0.3 : x + 0.3; }),
+           "is not in its cell " + std::to_string(cell)));
   // The disks' states, the events and the other indices.
   EXPECT_TRUE(says(changed([&](auto& b) { b["disks"][2]["inv_inertia"] = 1.0; }),
                    "disk 2 has another inverse mass or inertia"));
