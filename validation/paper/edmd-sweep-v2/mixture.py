@@ -14,10 +14,10 @@ mixed-tc1e-6), the medians over its realizations of
 * the arches removed per run and the added disks per removed arch (results.csv);
 
 then, per engine, Mann-Whitney's U test between the pure and the mixed set on each per-run
-figure (tools/py/crosscheck.py's mann_whitney: exact, ties included). The flowing rate times
-(1 - clogged share) is printed beside Q_tilde as a check of the decomposition: not an identity
-(the clogged share counts exits of both species, the flowing rate only the originals'), so the
-two agree only roughly.
+figure (tools/py/crosscheck.py's mann_whitney: exact, ties included). Descriptive: the flowing
+rate and the clogged share are not factors of Q_tilde (the time outside clogs of 1 s holds the
+refills after removals and shorter stops too, so their product overshoots it, by 1.6 times on
+Box2D).
 usage: /usr/bin/python3 mixture.py [--box2d DIR] [--pure DIR] [--mixed DIR]"""
 import argparse
 import math
@@ -98,11 +98,6 @@ def main():
             tests.append(f"{crosscheck.mann_whitney(x, y).pvalue:.2g}" if x and y else "-")
         label = f"{name} [{unit}]" if unit else name
         print(f"| {label} | {medians} | {tests[0]} | {tests[1]} |")
-    check = []
-    for (e, c), runs in sets.items():
-        product = [cd.flowing_rate(r.folder) * (1.0 - clogged_share(r)) for r in runs]
-        check.append(fmt(st.median(product)))
-    print(f"| flowing rate x (1 - clogged share) | {' | '.join(check)} | | |")
     return 0
 
 
