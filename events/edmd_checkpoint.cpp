@@ -243,8 +243,8 @@ void EdmdEngine::check_indices(const std::vector<Disk>& disks, const std::vector
 
 // A state that passes every check of read_state can still hold disks inside one another or a
 // wall (a checkpoint edited on purpose, its checksum made to match). The engine leaves overlaps
-// of round-off only (3.8e-12 of a radius at most in the sweeps of validation/paper/), so 1e-6 of
-// the smaller radius is damage, not physics.
+// of round-off only (at most 5.2e-10 of the smaller radius sampled in the sweeps of
+// validation/paper/edmd-sweep-v2), so 1e-6 of it is damage, not physics.
 void EdmdEngine::restore_state(const nlohmann::json& s) {
   constexpr double kDamagedOverlap = 1e-6;
   const nlohmann::json before = save_state();
