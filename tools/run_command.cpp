@@ -135,9 +135,9 @@ int run_command(const std::vector<std::string>& args) {
   // A new run into the folder of another would replace its files (hours of an edmd run) and
   // leave those it does not write (a trajectory.xyz from a run with frames) beside its own.
   // Continuing it is offered only where there is something to continue from (an edmd checkpoint).
-  // (made first, so that a name the file system refuses, too long say, is named as run.out's)
-  if (resume.empty()) prepare_output_folder(out, "run.out");
-  if (resume.empty())
+  if (resume.empty()) {
+    // (made first, so that a name the file system refuses, too long say, is named as run.out's)
+    prepare_output_folder(out, "run.out");
     for (const char* f : {"config.ini", "summary.json", "egress.csv"})
       if (fs::exists(out / f))
         throw SettingsError(
@@ -146,6 +146,7 @@ int run_command(const std::vector<std::string>& args) {
             (fs::exists(out / kCheckpointFile)
                  ? ", or continue it from its checkpoint with --resume " + out.string()
                  : std::string()));
+  }
   RealizationOptions options;
   options.progress_bar = !vm.count("quiet") && isatty(STDERR_FILENO);
   options.stop = stop_on_signals();
