@@ -33,6 +33,14 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+bool path_exists(const std::filesystem::path& path, const std::string& what) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) return false;
+  if (ec) throw SettingsError(what + ": " + ec.message());
+  return true;
+}
+
 void prepare_output_folder(const std::filesystem::path& dir, const std::string& key) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

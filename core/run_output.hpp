@@ -33,6 +33,11 @@ struct FileCloser {
 };
 using UniqueFile = std::unique_ptr<std::FILE, FileCloser>;
 
+/// Whether `path` exists. Where the system cannot look it up (a name too long, a folder on the way
+/// without search permission), throws SettingsError: `what`, then the system's reason, instead of
+/// std::filesystem::exists's raw filesystem_error.
+bool path_exists(const std::filesystem::path& path, const std::string& what);
+
 /// Create `dir` (and parents) and check it can be written; throws SettingsError naming `key`.
 void prepare_output_folder(const std::filesystem::path& dir, const std::string& key);
 

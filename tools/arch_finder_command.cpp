@@ -78,7 +78,7 @@ int arch_finder_command(const std::vector<std::string>& args) {
   }
   for (const std::string& run : runs) {
     const fs::path dir = run;
-    if (!fs::exists(dir / "config.ini") || !fs::exists(dir / "arches.jsonl"))
+    if (!path_exists(dir / "config.ini", "'" + run + "'") || !fs::exists(dir / "arches.jsonl"))
       throw SettingsError("'" + run +
                           "' is not a run folder (it needs config.ini and arches.jsonl)");
     Configuration config;

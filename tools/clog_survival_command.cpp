@@ -176,7 +176,8 @@ int clog_survival_command(const std::vector<std::string>& args) {
   if (!vm.count("run"))
     throw SettingsError("clog-survival needs a run folder: clogsim clog-survival RUN_DIR");
   const fs::path dir = vm["run"].as<std::string>();
-  if (!fs::exists(dir / "config.ini") || !fs::exists(dir / "arches.jsonl"))
+  if (!path_exists(dir / "config.ini", "'" + dir.string() + "'") ||
+      !fs::exists(dir / "arches.jsonl"))
     throw SettingsError("'" + dir.string() +
                         "' is not a run folder (it needs config.ini and arches.jsonl)");
   config.registry.load_ini(dir / "config.ini");

@@ -112,7 +112,7 @@ int run_command(const std::vector<std::string>& args) {
       if (vm.count(flag)) throw SettingsError(refused + "--" + flag);
     if (!sets.empty()) throw SettingsError(refused + "--set");
     resume = vm["resume"].as<std::string>();
-    if (!fs::exists(resume / "config.ini"))
+    if (!path_exists(resume / "config.ini", "--resume " + resume.string()))
       throw SettingsError("--resume " + resume.string() +
                           ": no config.ini there (not a run folder)");
     lock = lock_run_folder(resume);

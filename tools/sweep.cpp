@@ -555,7 +555,7 @@ int sweep_local(const SweepPlan& plan, const fs::path& dir, int jobs, int shard_
 
 int merge(const fs::path& dir) {
   std::unique_ptr<SweepPlan> plan;
-  if (!fs::exists(dir / "sweep.ini"))
+  if (!path_exists(dir / "sweep.ini", "--merge " + dir.string()))
     throw SettingsError("--merge " + dir.string() + ": no sweep.ini there (not a sweep folder)");
   plan = SweepPlan::load(dir / "sweep.ini");
   const auto missing = write_results(*plan, dir, true);
@@ -637,7 +637,7 @@ int sweep_command(const std::vector<std::string>& args) {
           "sweep --status DIR takes no config, --out, --shard or --merge: it reads "
           "DIR/sweep.ini");
     const fs::path dir = vm["status"].as<std::string>();
-    if (!fs::exists(dir / "sweep.ini"))
+    if (!path_exists(dir / "sweep.ini", "--status " + dir.string()))
       throw SettingsError("--status " + dir.string() + ": no sweep.ini there (not a sweep folder)");
     std::cout << status_table(sweep_status(*SweepPlan::load(dir / "sweep.ini"), dir));
     return 0;

@@ -271,6 +271,32 @@ TEST(BadInput, UnwritableOutputFolder) {
   }
 }
 
+// The commands that read a folder given on the command line: a name the file system cannot look
+// up gave the raw "filesystem error: status: File name too long" (rc 1) before path_exists.
+TEST(BadInput, FolderNamesTheSystemCannotLookUp) {
+  const std::string too_long = (fs::temp_directory_path() / std::string(300, 'a')).string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"run", "--resume", too_long},
+      {"sweep", "--status", too_long},
+      {"sweep", "--merge", too_long},
+      {"clog-survival", too_long},
+      {"arch-finder", too_long, "--tolerance", "1e-3"}};
+  for (const auto& command : commands) {
+    const std::vector<std::string> args(command.begin() + 1, command.end());
+    try {
+      if (command[0] == "run") run_command(args);
+      if (command[0] == "sweep") sweep_command(args);
+      if (command[0] == "clog-survival") clog_survival_command(args);
+      if (command[0] == "arch-finder") arch_finder_command(args);
+      ADD_FAILURE() << command[0] << " " << command[1] << ": accepted a 300-character name";
+    } catch (const SettingsError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(too_long), std::string::npos) << command[0] << ": " << what;
+      EXPECT_NE(what.find(": File name too long"), std::string::npos) << command[0] << ": " << what;
+    }
+  }
+}
+
 TEST(BadInput, BadEngineAndMissingConfig) {
   expect_refused({"--engine", "lammps"}, "run.engine = 'lammps' is not allowed: one of box2d edmd");
   expect_refused({"/nonexistent/clogsim.ini"},
