@@ -74,8 +74,9 @@ class ArchesJsonlTest(unittest.TestCase):
 
 
 def write_run(root, engine, r, chi, i, q, q_tilde, arches, added_per_arch, exits=None,
-              arch_records=None):
-    """One results row (returned) and its run folder."""
+              arch_records=None, duration=None):
+    """One results row (returned) and its run folder (`duration` [s] in its summary.json if
+    given)."""
     folder = os.path.join(root, "runs", f"{engine}_r{r:g}_chi{chi:g}_{i}")
     os.makedirs(folder, exist_ok=True)
     exits = exits if exits is not None else [(0.5 * k, "original") for k in range(1, 6)]
@@ -88,7 +89,7 @@ def write_run(root, engine, r, chi, i, q, q_tilde, arches, added_per_arch, exits
             f.write(json.dumps(a) + "\n")
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump({"engine": engine, "r": r, "chi": chi, "Q": q, "Q_tilde": q_tilde,
-                   "complete": True}, f)
+                   "complete": True, **({"duration": duration} if duration else {})}, f)
     n_o = sum(s == "original" for _, s in exits)
     return {"engine": engine, "r": r, "chi": chi, "realization": i, "seed": 100 + i, "Q": q,
             "Q_tilde": q_tilde, "exits_original": n_o, "exits_added": len(exits) - n_o,
@@ -145,9 +146,9 @@ class SurvivalTest(unittest.TestCase):
             self.assertEqual([round(g, 12) for g in gaps], [0.5, 1.0, 3.0])
 
     def test_the_clog_rule_cuts_the_gaps(self):
-        # A clog from 1.0 s cut at 6.0 s and again at 11.0 s (whether an arch was found or not),
-        # then an exit at 11.25 s: gaps 5, 5, 0.25, not one of 10.25 s. The added exit at 11.5 s
-        # restarts the clock but does not end a gap.
+        # A clog from 1.0 s cut at 6.0 s and again at 11.0 s (two arches removed), then an exit
+        # at 11.25 s: gaps 5, 5, 0.25, not one of 10.25 s. The added exit at 11.5 s restarts the
+        # clock but does not end a gap.
         with tempfile.TemporaryDirectory() as d:
             exits = [(0.5, "original"), (1.0, "original"), (11.25, "original"), (11.5, "added")]
             write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 1, 0, exits=exits)
@@ -160,6 +161,32 @@ class SurvivalTest(unittest.TestCase):
             self.assertEqual(list(gaps), [5.0, 5.0, 5.0, 5.0, 0.443, 5.0, 2.557])
             _, p = cd.survival(gaps)
             self.assertEqual(p[-1], 5 / 7)  # P(dt >= 5 s)
+
+    def test_a_firing_that_found_no_arch_does_not_cut(self):
+        # The rule fires at 6.0 s and 11.0 s; at 6.0 s the finder found no arch (nothing was
+        # removed, the clog went on): the gaps are 0.5, 10.0 and 0.25 s, and the clog from 1.0 s
+        # to 11.0 s is one stretch, ended by the removal at 11.0 s. (Cut at every firing, the
+        # frozen piles of edmd.sleep_speed x 10 read as clogs of 5 s, one every 5 s.)
+        with tempfile.TemporaryDirectory() as d:
+            exits = [(0.5, "original"), (1.0, "original"), (11.25, "original")]
+            records = [{"index": 0, "time": 6.0, "found": False, "disks": []},
+                       {"index": 1, "time": 11.0, "found": True, "disks": []}]
+            write_run(d, "edmd", 0.4, 0, 0, 1, 1, 1, 0, exits=exits, arch_records=records)
+            folder = os.path.join(d, "runs", "edmd_r0.4_chi0_0")
+            with open(os.path.join(folder, "summary.json"), "w") as f:
+                json.dump({"duration": 12.0, "complete": True}, f)
+            self.assertEqual(list(cd.clog_rule_times(folder)), [6.0, 11.0])
+            self.assertEqual(list(cd.removal_times(folder)), [11.0])
+            self.assertEqual(list(cd.original_gaps(folder)), [0.5, 10.0, 0.25])
+            self.assertEqual(cd.clog_intervals(folder),
+                             [(0.5, "exit"), (0.5, "exit"), (10.0, "rule"), (0.25, "exit"),
+                              (0.75, "end")])
+            self.assertEqual(cd.long_clogs(folder), (1, 0))
+            # a miss at an instant the rule never fired at: the files do not belong together
+            records[0]["time"] = 7.0
+            write_run(d, "edmd", 0.4, 0, 0, 1, 1, 1, 0, exits=exits, arch_records=records)
+            with self.assertRaises(cd.DataError):
+                cd.removal_times(folder)
 
     def test_the_clog_rule_instants_are_those_of_arches_jsonl(self):
         # Found from egress.csv and experiment.clog_time: the clock restarts at every exit,
@@ -209,7 +236,8 @@ class SurvivalTest(unittest.TestCase):
             long = [(n, k) for n, k in cd.clog_intervals(folder) if n >= 1.0]
             self.assertEqual(long, [(2.0, "exit"), (5.0, "rule"), (1.2, "exit"), (5.0, "rule"),
                                     (5.0, "rule")])
-            self.assertEqual(len(cd.clog_intervals(folder)), 10)  # 7 exits, 3 firings
+            self.assertEqual(len(cd.clog_intervals(folder)), 11)  # 7 exits, 3 firings, the end
+            self.assertEqual(cd.clog_intervals(folder)[-1], (0.55, "end"))  # 19.45-20, censored
             self.assertAlmostEqual(cd.flowing_rate(folder), 3 / 0.65, places=12)
             write_run(d, "edmd", 0.4, 0.4, 0, 1, 1, 0, 0, exits=[(2.0, "original")])
             self.assertTrue(math.isnan(cd.flowing_rate(folder)))
@@ -238,6 +266,24 @@ class SurvivalTest(unittest.TestCase):
         self.assertLessEqual(a[0], 4.0)
         self.assertGreaterEqual(a[1], 4.0)
         self.assertTrue(all(math.isnan(x) for x in cd.bootstrap_median_ci([])))
+
+
+class BoxStatsTest(unittest.TestCase):
+    def test_whiskers_are_at_the_paper_quantiles_with_the_extremes_beyond(self):
+        import numpy as np
+        values = [float(k) for k in range(1, 11)]  # 1 .. 10
+        b = cd.box_stats(values + [math.nan])  # (a NaN is left out)
+        # linear quantiles: 0.065 % at 1 + 0.00065 * 9, 99.35 % at 1 + 0.9935 * 9
+        self.assertAlmostEqual(b["whislo"], 1.00585, places=12)
+        self.assertAlmostEqual(b["whishi"], 9.9415, places=12)
+        self.assertEqual((b["q1"], b["med"], b["q3"]), (3.25, 5.5, 7.75))
+        self.assertEqual(list(b["fliers"]), [1.0, 10.0])  # beyond the whiskers: the diamonds
+        # matplotlib's own whis=(0.065, 99.35) puts the upper whisker on a value of the data (9)
+        from matplotlib import cbook
+        self.assertEqual(cbook.boxplot_stats(np.array(values), whis=cd.WHISKER_PERCENTILES)[0]
+                         ["whishi"], 9.0)
+        with self.assertRaises(ValueError):
+            cd.box_stats([math.nan])
 
 
 class EgressTest(unittest.TestCase):
@@ -825,12 +871,13 @@ class CrosscheckTest(unittest.TestCase):
         box = [[shaped(3, 150.0), shaped(3, 190.0)], [shaped(4, 170.0), shaped(2, 0.0)]]
         box[1][1]["max_angle_deg"] = None  # two disks: no inner angle
         edmd = [[shaped(3, 160.0)], [shaped(5, 175.0), shaped(3, 165.0)]]
-        unfound = dict(shaped(3, 100.0), found=False)  # skipped, as in analyze
+        # skipped, as in analyze; at 7.5 s, where the rule fires (last exit 2.5 s, 8 s run)
+        unfound = dict(shaped(3, 100.0), found=False, time=7.5)
         rows = []
         for engine, per_run in (("box2d", box), ("edmd", edmd)):
             for i, records in enumerate(per_run):
                 rows.append(write_run(self.dir, engine, 0.4, 0.4, i, 3.0, 2.0, len(records),
-                                      0.0, arch_records=records + [unfound]))
+                                      0.0, arch_records=records + [unfound], duration=8.0))
         write_results(self.dir, rows)
         res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir)
         self.assertEqual(res.returncode, 0, res.stderr)

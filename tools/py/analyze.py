@@ -153,14 +153,13 @@ class Analysis:
                         pos.append(r + (j - (len(chis) - 1) / 2) * width)
                 if not data:
                     continue
-                bp = ax.boxplot(data, positions=pos, widths=0.9 * width,
-                                whis=cd.WHISKER_PERCENTILES, patch_artist=True,
-                                manage_ticks=False,
-                                flierprops=dict(marker="D", markersize=3.5,
-                                                markerfacecolor=colour, markeredgecolor=colour),
-                                medianprops=dict(color="black", lw=1.2),
-                                boxprops=dict(facecolor=colour, alpha=0.55, edgecolor=colour),
-                                whiskerprops=dict(color=colour), capprops=dict(color=colour))
+                bp = ax.bxp([cd.box_stats(v) for v in data], positions=pos,
+                            widths=0.9 * width, patch_artist=True, manage_ticks=False,
+                            flierprops=dict(marker="D", markersize=3.5,
+                                            markerfacecolor=colour, markeredgecolor=colour),
+                            medianprops=dict(color="black", lw=1.2),
+                            boxprops=dict(facecolor=colour, alpha=0.55, edgecolor=colour),
+                            whiskerprops=dict(color=colour), capprops=dict(color=colour))
                 bp["boxes"][0].set_label(rf"$\chi = {chi:g}$")
                 handles.append(bp["boxes"][0])
                 if panel == 0 and scaled and chi < 1:

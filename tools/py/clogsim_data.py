@@ -16,9 +16,11 @@ Definitions used throughout:
 
 * Q_P is the median Q of the pure system (the rows with chi = 0, whatever their r).
 * The gaps of a run are the time lapses between consecutive exits of *original* disks
-  (egress.csv, species "original"), each cut where the 5 s clog rule fired (clog_rule_times:
-  the instants of the records of arches.jsonl, found from egress.csv and experiment.clog_time,
-  so also for runs whose arches.jsonl was not kept): the removal ends the clog, as in the paper, whose survival
+  (egress.csv, species "original"), each cut where the 5 s clog rule removed an arch
+  (removal_times: the instants of the records of arches.jsonl, found from egress.csv and
+  experiment.clog_time, so also for runs whose arches.jsonl was not kept, less the firings whose
+  record says the finder found no arch, after which nothing was removed and the clog went on):
+  the removal ends the clog, as in the paper, whose survival
   function "is zero for dt > 5 s" because of it. (Measured from exit to exit, a removed clog read
   5 s plus the refill, and clogs removed in a row merged into one gap of up to 15 s.) Gaps are
   rounded to 1 ns, so that a clog cut at 5 s reads 5 s and not 4.9999999999999964 s. The time
@@ -312,34 +314,62 @@ def clog_rule_times(folder: str):
     return np.asarray(fired, dtype=float)
 
 
+def removal_times(folder: str):
+    """The firings of the clog rule (clog_rule_times) that removed an arch: a firing whose record
+    in arches.jsonl has "found": false is left out, since the finder found no arch there, nothing
+    was removed and the clog went on (a frozen pile fires the rule every clog_time to the end of
+    the run). A run without arches.jsonl counts every firing. A record of a miss that matches no
+    firing (to 1e-6 s) raises DataError: the two files do not belong together."""
+    import numpy as np
+    fired = clog_rule_times(folder)
+    path = os.path.join(folder, "arches.jsonl")
+    if not os.path.isfile(path):
+        return fired
+    records, _ = read_jsonl(path)
+    missed = [float(r["time"]) for r in records if r.get("found") is False]
+    keep = np.ones(fired.size, dtype=bool)
+    for m in missed:
+        near = np.flatnonzero(np.abs(fired - m) < 1e-6)
+        if near.size != 1:
+            raise DataError(f"{path}: the record of a miss at t = {m!r} s matches "
+                            f"{near.size} firings of the clog rule found from egress.csv")
+        keep[near[0]] = False
+    return fired[keep]
+
+
 def original_gaps(folder: str):
     """Gaps [s] between consecutive exits of original disks in one run, cut where the clog rule
-    fired (module docstring), rounded to 1 ns."""
+    removed an arch (module docstring), rounded to 1 ns."""
     import numpy as np
     t, s = read_egress(folder)
-    t = np.sort(np.concatenate([t[s == "original"], clog_rule_times(folder)]))
+    t = np.sort(np.concatenate([t[s == "original"], removal_times(folder)]))
     return np.round(np.diff(t), 9) if t.size >= 2 else np.zeros(0)
 
 
 def clog_intervals(folder: str):
-    """The intervals of the clog clock in one run, as (length [s], ended by "exit" or "rule"):
-    between consecutive instants among the exits (either species) and the firings of the clog
-    rule (clog_rule_times), lengths rounded to 1 ns as the gaps are. One an exit ended broke by
-    itself, under the kicks; the others were ended by the rule (the arch removed). The stretch
-    after the last of those instants, cut by the end of the run, is not included."""
+    """The stretches without exits in one run, as (length [s], ended by "exit", "rule" or
+    "end"): from the opening, between consecutive instants among the exits (either species) and
+    the arch removals (removal_times), lengths rounded to 1 ns as the gaps are. One an exit
+    ended broke by itself, under the kicks; "rule": the clog rule removed its arch; "end": the
+    last stretch, cut by the end of the run (duration, summary.json), still running then."""
     t, _ = read_egress(folder)
-    ends = sorted([(x, "exit") for x in t] + [(x, "rule") for x in clog_rule_times(folder)])
+    ends = sorted([(x, "exit") for x in t] + [(x, "rule") for x in removal_times(folder)])
     out, last = [], 0.0
     for x, kind in ends:
         out.append((round(x - last, 9), kind))
         last = x
+    end = float(read_summary(folder).get("duration", last))
+    if round(end - last, 9) > 0.0:
+        out.append((round(end - last, 9), "end"))
     return out
 
 
 def long_clogs(folder: str, at_least: float = 1.0):
-    """(clogs of at least `at_least` s, how many of them an exit ended) in one run: the
-    intervals of clog_intervals that long."""
-    long = [kind for length, kind in clog_intervals(folder) if length >= at_least]
+    """(clogs of at least `at_least` s that ended, how many of them an exit ended) in one run:
+    the intervals of clog_intervals that long, less the one still running at the end of the run
+    (neither broken nor removed: censored)."""
+    long = [kind for length, kind in clog_intervals(folder)
+            if length >= at_least and kind != "end"]
     return len(long), long.count("exit")
 
 
@@ -455,6 +485,23 @@ def survival(gaps):
         return np.zeros(0), np.zeros(0)
     tau, first = np.unique(g, return_index=True)
     return tau, (n - first) / n
+
+
+def box_stats(values) -> dict:
+    """One box of the paper's Fig. 2, in the form matplotlib's Axes.bxp draws: the quartiles and
+    median (q1, med, q3), the whiskers at the WHISKER_PERCENTILES quantiles themselves (whislo,
+    whishi), and the values beyond them (fliers), quantiles as in quartiles(). (Axes.boxplot with
+    whis=(0.065, 99.35) would end each whisker at the most extreme value inside those quantiles
+    instead, a value of the data, and with ten values draw the whisker at the second largest.)"""
+    import numpy as np
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        raise ValueError("box_stats: no finite values")
+    q1, med, q3 = np.percentile(v, [25, 50, 75])
+    lo, hi = np.percentile(v, WHISKER_PERCENTILES)
+    return {"q1": float(q1), "med": float(med), "q3": float(q3), "whislo": float(lo),
+            "whishi": float(hi), "fliers": v[(v < lo) | (v > hi)]}
 
 
 def quartiles(values):

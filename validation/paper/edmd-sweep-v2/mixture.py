@@ -7,8 +7,8 @@ mixed-tc1e-6), the medians over its realizations of
 * Q and Q_tilde [1/s] (results.csv);
 * the flowing rate [1/s]: exits of original disks per second over the exit-to-exit intervals of
   original disks shorter than 1 s (clogsim_data.flowing_rate);
-* the clogged share: the time in clogs of at least 1 s (intervals of the clog clock,
-  clogsim_data.clog_intervals) over the duration of the run;
+* the clogged share: the time in clogs of at least 1 s (clogsim_data.clog_intervals, the one
+  still running at the end of the run included) over the duration of the run;
 * the clogs of at least 1 s per run, and the share of them that broke under the kicks (an exit
   ended them, not the 5 s rule);
 * the arches removed per run and the added disks per removed arch (results.csv);

@@ -13,9 +13,11 @@ rewrites as each finishes):
    reference's, pair by pair (median and range): what the setting costs;
 3. where a difference in Q_tilde comes from: the flow rate while grains flow (exits of original
    disks per second over exit-to-exit intervals below 1 s, clogsim_data.flowing_rate; median
-   and signed-rank p on the pairs) and the clogs of at least 1 s, pooled over the pairs, that
-   broke under the kicks (an exit ended them) rather than lasting until the 5 s rule
-   (clogsim_data.long_clogs; Fisher's exact test, scipy.stats.fisher_exact).
+   and signed-rank p on the pairs) and the clogs of at least 1 s that broke under the kicks (an
+   exit ended them) rather than lasting until the 5 s rule removed their arch
+   (clogsim_data.long_clogs): counted over the pairs, and tested by the signed-rank test on the
+   share per run, pair by pair (the pairs with such clogs on both sides). (Fisher's exact test on
+   the pooled counts, used here until 2026-12-25, took the clogs of one run as independent.)
 usage: /usr/bin/python3 paired.py [--reference DIR] [DIR ...]"""
 import argparse
 import math
@@ -116,11 +118,13 @@ def how_row(name, ref, other):
 
     def share(broke, long):
         return f"{broke} of {long} ({100 * broke / long:.0f} %)" if long else "0 of 0"
-    fisher = stats.fisher_exact([[ba, la - ba], [bb, lb - bb]]).pvalue if la and lb else math.nan
+    shares = [(k / n, m / l) for (n, k), (l, m) in zip(ca, cb) if n and l]
+    test = (f"{crosscheck.signed_rank([u for u, _ in shares], [v for _, v in shares]).pvalue:.3g}"
+            f" ({len(shares)})" if shares else "-")
     flow = (f"{st.median(fa):.2f} / {st.median(fb):.2f} | "
             f"{crosscheck.signed_rank(fa, fb).pvalue:.3g}" if rates else "- | -")
     return (f"| {name} | {len(both)} of {len(common)} | {flow} | {share(ba, la)} / "
-            f"{share(bb, lb)} | {fisher:.3g} |")
+            f"{share(bb, lb)} | {test} |")
 
 
 def main():
@@ -139,7 +143,8 @@ def main():
                    f"{ref_name} / sweep | P(gap >= 1 s) {ref_name} / sweep | KS p (gaps) | "
                    f"events sweep / {ref_name}")
     how_header = (f"sweep | pairs | flowing rate {ref_name} / sweep [1/s] | signed-rank p | "
-                  f"clogs >= 1 s broken by the kicks {ref_name} / sweep | Fisher p")
+                  f"clogs >= 1 s broken by the kicks {ref_name} / sweep | signed-rank p on "
+                  f"the shares (pairs)")
     for k, (header, row) in enumerate(((q_header, q_row), (rest_header, rest_row),
                                        (how_header, how_row))):
         if k:
