@@ -187,6 +187,13 @@ class SurvivalTest(unittest.TestCase):
             write_run(d, "edmd", 0.4, 0, 0, 1, 1, 1, 0, exits=exits, arch_records=records)
             with self.assertRaises(cd.DataError):
                 cd.removal_times(folder)
+            # misses counted by summary.json, arches.jsonl gone: which firings is unknown
+            os.remove(os.path.join(folder, "arches.jsonl"))
+            self.assertEqual(list(cd.removal_times(folder)), [6.0, 11.0])
+            with open(os.path.join(folder, "summary.json"), "w") as f:
+                json.dump({"duration": 12.0, "complete": True, "arches_not_found": 1}, f)
+            with self.assertRaises(cd.DataError):
+                cd.removal_times(folder)
 
     def test_the_clog_rule_instants_are_those_of_arches_jsonl(self):
         # Found from egress.csv and experiment.clog_time: the clock restarts at every exit,

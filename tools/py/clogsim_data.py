@@ -318,12 +318,16 @@ def removal_times(folder: str):
     """The firings of the clog rule (clog_rule_times) that removed an arch: a firing whose record
     in arches.jsonl has "found": false is left out, since the finder found no arch there, nothing
     was removed and the clog went on (a frozen pile fires the rule every clog_time to the end of
-    the run). A run without arches.jsonl counts every firing. A record of a miss that matches no
-    firing (to 1e-6 s) raises DataError: the two files do not belong together."""
+    the run). A run without arches.jsonl counts every firing, unless its summary.json counts
+    misses ("arches_not_found"), which only arches.jsonl can place: DataError. So does a record
+    of a miss that matches no firing (to 1e-6 s): the two files do not belong together."""
     import numpy as np
     fired = clog_rule_times(folder)
     path = os.path.join(folder, "arches.jsonl")
     if not os.path.isfile(path):
+        if read_summary(folder).get("arches_not_found"):
+            raise DataError(f"{folder}: summary.json counts firings of the clog rule that found "
+                            "no arch, and arches.jsonl, which says which, is missing")
         return fired
     records, _ = read_jsonl(path)
     missed = [float(r["time"]) for r in records if r.get("found") is False]
