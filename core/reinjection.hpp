@@ -3,7 +3,9 @@
 // The rule: draw an abscissa x uniformly in the silo's width (keeping the disk clear of the side
 // walls), drop the disk along the vertical line x onto whatever is below it (other disks, the
 // hopper walls), and place it at rest at the landing height plus a small clearance. This puts it
-// on top of the column where it lands, never overlapping, without moving any other disk. Stacking
+// on top of the column where it lands, overlapping nothing, without moving any other disk. (The
+// walls are the geometric ones: on Box2D a disk drawn within its edge skin, box2d.edge_radius, of
+// a side wall starts inside the skin, and Box2D pushes it out.) Stacking
 // above the highest disk instead would overflow the silo after an arch removal (tens of disks
 // re-enter within a second), so if the landing point is too high (the disk would stick out of the
 // silo) another x is drawn; the first x whose landing fits is used. If none of `tries` draws
