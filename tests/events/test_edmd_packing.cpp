@@ -96,12 +96,26 @@ TEST(EdmdPacking, KickedPackingEventRate) {
   const auto t0 = std::chrono::steady_clock::now();
   int asleep_at_next_kick = 0;
   double e_prev = eng.energy();
+  const double lift_e = lift_energy_bound(s, set);
   for (int k = 0; k < kicks; ++k) {
     eng.apply_impulses(test::paper_kick(n, rng));
     const double e_kicked = eng.energy();
     EXPECT_GE(e_kicked, e_prev - 1e-9);
-    eng.advance(eng.time() + 0.1);
-    EXPECT_LE(eng.energy(), e_kicked + 1e-6);  // the lift adds at most ~1e-8 J per lift
+    // Between kicks the mechanical energy (kinetic, rotational, potential) of the packing never
+    // rises, in steps of 5 ms, beyond what the lifts in the step may add and round-off: no
+    // drift of energy into the packing. (A check against the kick's energy alone would pass
+    // while the packing dissipates most of it.)
+    double e_step = e_kicked;
+    long long lifts_prev = eng.counters()["lifts"].get<long long>();
+    for (int step = 1; step <= 20; ++step) {
+      eng.advance(eng.time() + 0.005);
+      const double e = eng.energy();
+      const long long lifts = eng.counters()["lifts"].get<long long>();
+      EXPECT_LE(e, e_step + 1e-12 * std::abs(e_step) + (lifts - lifts_prev) * lift_e)
+          << "kick " << k << ", step " << step << ": the energy rose by " << e - e_step << " J";
+      e_step = e;
+      lifts_prev = lifts;
+    }
     e_prev = eng.energy();
     asleep_at_next_kick += count_asleep(eng, n);
   }
