@@ -401,6 +401,62 @@ def write_drawn_run(folder):
     return folder
 
 
+ENERGY_DRIFT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "validation",
+                            "paper", "energy_drift.py")
+
+
+class EnergyDriftTest(unittest.TestCase):
+    """validation/paper/energy_drift.py on a staged run: one disk in free fall (its mechanical
+    energy is constant) and one at rest, frames every 0.025 s to 0.3 s, kicks at 0.1, 0.2 and
+    0.3 s, an exit at 0.06 s."""
+
+    def write(self, folder, pumps):
+        """`pumps`: {frame index: vx of the resting disk from that frame on}."""
+        os.makedirs(folder, exist_ok=True)
+        with open(os.path.join(folder, "config.ini"), "w") as f:
+            f.write("[run]\nengine = edmd\nframes = 0.025\n[experiment]\nn_disks = 2\n")
+        with open(os.path.join(folder, "egress.csv"), "w") as f:
+            f.write("t,id,species\n0.06,1,original\n")
+        open(os.path.join(folder, "arches.jsonl"), "w").close()
+        vx = 0.0
+        with open(os.path.join(folder, "trajectory.xyz"), "w") as f:
+            for k in range(13):
+                t = 0.025 * k
+                vx = pumps.get(k, vx)
+                f.write(f"2\n{XYZ_HEADER} Time={t!r}\n")
+                f.write(f"original 0.2 {3.0 - 4.9 * t * t!r} 0 0 0.065 0 0 {-9.8 * t!r} 0\n")
+                f.write(f"original -0.2 1.0 0 1 0.065 0 {vx!r} 0 0\n")
+        return folder
+
+    def test_a_rise_between_actions_is_found_and_one_beside_an_action_is_not(self):
+        with tempfile.TemporaryDirectory() as d:
+            # 12 stretches; those touching a kick (0.1, 0.2, 0.3 s) or the exit are left out: 6
+            quiet = self.write(os.path.join(d, "quiet"), {3: 0.0})
+            res = run_tool(ENERGY_DRIFT, quiet)
+            self.assertEqual(res.returncode, 0, res.stderr + res.stdout)
+            self.assertIn(f"| {quiet} | edmd | 6 | 0 | 0 | 0 |", res.stdout)
+            # a speed of 0.01 m/s from nowhere in (0.05, 0.075] s, beside the exit: not counted
+            beside = self.write(os.path.join(d, "beside"), {3: 0.01})
+            res = run_tool(ENERGY_DRIFT, beside)
+            self.assertEqual(res.returncode, 0, res.stderr + res.stdout)
+            self.assertIn("| 6 | 0 | 0 | 0 |", res.stdout)
+            # the same in (0.125, 0.15] s, where nothing acts: found, and far above 1 % of the
+            # kicks' mean input (3 kicks x 2 disks x (2 x (5e-5)^2 / 3) / (2 m))
+            pumped = self.write(os.path.join(d, "pumped"), {6: 0.01})
+            res = run_tool(ENERGY_DRIFT, pumped)
+            self.assertEqual(res.returncode, 1, res.stderr + res.stdout)
+            m = math.pi * 0.065 ** 2
+            rise, driving = 0.5 * m * 0.01 ** 2, 3 * 2 * (2 * 5e-5 ** 2 / 3) / (2 * m)
+            self.assertIn(f"| 6 | 1 | {rise:.3g} | {rise:.3g} | {driving:.3g} | "
+                          f"{rise / driving:.3g} | FAILS (<= 0.01) |", res.stdout)
+            self.assertEqual(run_tool(ENERGY_DRIFT, "--share", "2", pumped).returncode, 0)
+            # a run without frames: refused
+            os.remove(os.path.join(quiet, "trajectory.xyz"))
+            res = run_tool(ENERGY_DRIFT, quiet)
+            self.assertEqual(res.returncode, 2, res.stdout)
+            self.assertIn("no trajectory.xyz", res.stderr)
+
+
 class DrawInputTest(unittest.TestCase):
     """`clogsim snapshot` and `clogsim movie` (tools/py) on bad options and damaged run folders:
     a one-line message and exit status 2, never a traceback, and nothing drawn (the PNG of a
