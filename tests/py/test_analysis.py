@@ -254,6 +254,27 @@ class SurvivalTest(unittest.TestCase):
             self.assertEqual(cd.long_clogs(folder), (1, 1))  # 1.3-2.3 (the run ends at 2.3)
             self.assertAlmostEqual(cd.flowing_rate(folder), 1 / 0.4, places=9)
 
+    def test_removal_outcomes(self):
+        # Removals at 5 s (nothing left before the next: failed), 10 s (the originals at 10.5
+        # and 11 s and an added disk at 12 s: released, 3 exits) and 17 s (the last; an
+        # original at 21 s: released, 1 exit). By the originals alone: 2 and 1 exits; by the
+        # added disks: 5 s failed, 10 s released 1, 17 s neither.
+        with tempfile.TemporaryDirectory() as d:
+            exits = [(10.5, "original"), (11.0, "original"), (12.0, "added"), (21.0, "original")]
+            write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 4, 0, exits=exits, duration=22.0)
+            folder = os.path.join(d, "runs", "box2d_r0.4_chi0.4_0")
+            self.assertEqual(list(cd.removal_times(folder)), [5.0, 10.0, 17.0])
+            self.assertEqual(cd.removal_outcomes(folder), (2, 1, 2.0))  # 3 after 10 s, 1 after 17
+            self.assertEqual(cd.removal_outcomes(folder, "original"), (2, 1, 1.5))
+            self.assertEqual(cd.removal_outcomes(folder, "added"), (1, 1, 1.0))
+            # a last removal with nothing after it is neither released nor failed
+            write_run(d, "box2d", 0.4, 0.4, 0, 1, 1, 1, 0, exits=[(1.0, "original")],
+                      duration=8.0)
+            self.assertEqual(list(cd.removal_times(folder)), [6.0])
+            released, failed, per = cd.removal_outcomes(folder)
+            self.assertEqual((released, failed), (0, 0))
+            self.assertTrue(math.isnan(per))
+
     def test_a_run_whose_egress_stops_short_has_no_gaps(self):
         # pure-tc1e-8 realization 1 of the old edmd-sweep: egress.csv ends at 99 s, its summary
         # counts 688 exits to 150 s; cut gaps from it would fire the clog rule every 5 s to 150 s.

@@ -377,6 +377,32 @@ def long_clogs(folder: str, at_least: float = 1.0):
     return len(long), long.count("exit")
 
 
+def removal_outcomes(folder: str, species=None):
+    """(released, failed, exits per release) of the arch removals of one run (removal_times),
+    counting the exits of `species` ("original", "added", or None for either) between each
+    removal and the next (or the end of the run): a removal released the flow when at least one
+    such exit came before the next removal, and failed when none did and a next removal came
+    (the disks above re-jammed at once, or the chain removed was not the one that blocked). The
+    last removal, with no removal after it, counts as released if such an exit followed it and
+    as neither otherwise. Exits per release: their mean over the released removals (nan if
+    none)."""
+    import numpy as np
+    t, s = read_egress(folder)
+    t = np.sort(t if species is None else t[s == species])
+    removals = removal_times(folder)
+    released = failed = 0
+    exits = []
+    for k, x in enumerate(removals):
+        following = removals[k + 1] if k + 1 < removals.size else math.inf
+        n = int(((t > x) & (t < following)).sum())
+        if n:
+            released += 1
+            exits.append(n)
+        elif following < math.inf:
+            failed += 1
+    return released, failed, (sum(exits) / len(exits) if exits else math.nan)
+
+
 def flowing_rate(folder: str) -> float:
     """Exits of original disks per second while grains flow: over the exit-to-exit intervals
     shorter than 1 s, rounded to 1 ns as the gaps are (which leaves out clogs and the refill

@@ -11,7 +11,11 @@ mixed-tc1e-6), the medians over its realizations of
   still running at the end of the run included) over the duration of the run;
 * the clogs of at least 1 s per run, and the share of them that broke under the kicks (an exit
   ended them, not the 5 s rule);
-* the arches removed per run and the added disks per removed arch (results.csv);
+* the arches removed per run (results.csv); how many of them let original disks out before
+  the next removal, how many failed to (the next removal came first), and how many originals
+  left per removal that let them out, until the next removal (clogsim_data.removal_outcomes);
+  the removals after which no disk of either species left; the added disks per removed arch
+  (results.csv);
 
 then, per engine, Mann-Whitney's U test between the pure and the mixed set on each per-run
 figure (tools/py/crosscheck.py's mann_whitney: exact, ties included). Descriptive: the flowing
@@ -38,6 +42,14 @@ FIGURES = [  # (name, unit, per-run function)
     ("clogs >= 1 s per run", "", lambda run: cd.long_clogs(run.folder)[0]),
     ("of them broken by the kicks", "", lambda run: broken_share(run)),
     ("arches removed per run", "", lambda run: run.arches_removed),
+    ("of them let originals out", "",
+     lambda run: cd.removal_outcomes(run.folder, "original")[0]),
+    ("of them failed (no original out before the next)", "",
+     lambda run: cd.removal_outcomes(run.folder, "original")[1]),
+    ("original exits per removal that let them out", "",
+     lambda run: cd.removal_outcomes(run.folder, "original")[2]),
+    ("removals failed for either species", "",
+     lambda run: cd.removal_outcomes(run.folder)[1]),
     ("added disks per removed arch", "", lambda run: run.added_per_arch),
 ]
 
