@@ -35,7 +35,8 @@ def main(argv):
                 duration = st.median(float(cd.read_summary(x.folder).get("duration", 150.0))
                                      for x in cell)
                 released = st.median(o[0] for o in outcomes)
-                per = st.median(o[2] for o in outcomes if o[2] == o[2])
+                releases = [o[2] for o in outcomes if o[2] == o[2]]  # (nan: none released)
+                per = st.median(releases) if releases else float("nan")
                 print(f"| {os.path.basename(os.path.normpath(folder))} | {engine} | "
                       f"{'-' if chi == 0 else f'{r:g}'} | {chi:g} | {len(cell)} | "
                       f"{st.median(x.Q_tilde for x in cell):.3f} | {released:g} | "
