@@ -3,9 +3,10 @@
 of the sweep folders given, the medians over realizations of Q_tilde, of the arch removals
 that let original disks out before the next removal, of those that failed to (the next removal
 came first), and of the original exits per removal that let them out, until the next removal
-(tools/py/clogsim_data.py, removal_outcomes). When the kicks break no clog (Box2D), every
-original leaves in the avalanche after a removal, and Q_tilde is close to the product of the
-released removals and the originals per release over the duration: that product is printed too.
+(tools/py/clogsim_data.py, removal_outcomes). When the kicks break no clog (Box2D), the
+originals per release are the avalanche after a removal. Every exit after the first removal lies
+between two removals, so the product of the released removals and the originals per release,
+over the duration, is nearly Q_tilde on any engine: it is printed as a check of the bookkeeping.
 usage: /usr/bin/python3 avalanches.py DIR [DIR ...]"""
 import os
 import statistics as st
