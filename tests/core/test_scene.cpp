@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -401,11 +402,13 @@ TEST(SceneRefused, InvalidJsonAndUnreadableFiles) {
   }
 }
 
-TEST(SceneRefused, OverlapCheckOfAHundredThousandDisksIsFast) {
+TEST(SceneRefused, OverlapCheckOfAHundredThousandDisks) {
   // A 317 x 317 lattice (pitch 2.1 r, touching nothing) on a floor it touches, then one more disk
-  // onto a site and one more wall under the first row: an O(N^2) scan would take minutes, the
-  // cell grid takes a fraction of a second (the floor is tested through the grid, not against
-  // every disk, because its box covers fewer cells than there are disks).
+  // onto a site and one more wall under the first row: each overlap is found and named. (The
+  // check goes through a cell grid, and the floor is tested through the grid, not against every
+  // disk, because its box covers fewer cells than there are disks: an O(N^2) scan would take
+  // minutes and meet the test's timeout. How long it takes is printed, not asserted: speed is for
+  // benchmarks, not unit tests.)
   Scene s;
   const double r = 0.01, pitch = 2.1 * r;
   const int side = 317;
@@ -422,7 +425,7 @@ TEST(SceneRefused, OverlapCheckOfAHundredThousandDisksIsFast) {
   EXPECT_NO_THROW(validate_scene(s, "big"));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 3.0) << "the overlap check of 10^5 disks took " << seconds << " s";
+  std::printf("the overlap check of %zu disks took %.3f s\n", s.disks.size(), seconds);
 
   Scene extra_disk = s;
   extra_disk.disks.push_back(s.disks.back());

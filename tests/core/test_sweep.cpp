@@ -583,8 +583,10 @@ TEST(Sweep, EtaFromTheRunningRealizations) {
 TEST(Sweep, ARunStoppedInItsSettlingSaysThatNothingWasMeasured) {
   const fs::path dir = scratch("stopped_settling");
   const fs::path log = dir / "log.txt";
-  // 250 disks and 5 s of settling take tens of wall seconds: 1 s in, it is settling.
-  const pid_t pid = spawn({"run", "--out", (dir / "run").string(), "-q"}, log);
+  // 250 disks settle for 1e6 simulated seconds here (the default 5 s take tens of wall seconds,
+  // which a faster machine could shorten to below the wait): 1 s in, it is settling.
+  const pid_t pid = spawn(
+      {"run", "--out", (dir / "run").string(), "-q", "--set", "experiment.settle_time=1e6"}, log);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   kill(pid, SIGINT);
   EXPECT_EQ(wait_for(pid), 130);
