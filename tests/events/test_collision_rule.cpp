@@ -195,6 +195,52 @@ TEST(CollisionRule, StickingBetaOneReversesTheContactPointAndConservesEnergy) {
   }
 }
 
+TEST(CollisionRule, StickingAnyBetaZeroScalesTheTangentialContactVelocity) {
+  // Sticking (mu huge) with beta0 drawn in (-1, 1): g_t' = -beta0 g_t and g_n' = -e g_n, from the
+  // rigid-body kinematics (1e-12 |g|). Tests at beta0 = -1, 0, 1 alone would pass a rule that
+  // used, say, beta0^2 in place of beta0.
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 500; ++i) {
+    RandomPair p = random_pair(rng);
+    const Vec2 t = perp(p.n);
+    const double e = u(rng), beta0 = 2.0 * u(rng) - 1.0;
+    const Vec2 g0 = contact_velocity(p.b1, p.b2, p.n);
+    const CollisionResult res = collide(CollisionRule{e, 1e9, beta0}, p.n, p.b1, p.b2);
+    EXPECT_FALSE(res.sliding);
+    const Vec2 g1 = contact_velocity(p.b1, p.b2, p.n);
+    EXPECT_NEAR(g1.dot(t), -beta0 * g0.dot(t), 1e-12 * g0.norm()) << "case " << i;
+    EXPECT_NEAR(g1.dot(p.n), -e * g0.dot(p.n), 1e-12 * g0.norm()) << "case " << i;
+  }
+}
+
+TEST(CollisionRule, SlidingExactlyWhenStickingWouldExceedCoulomb) {
+  // Random pairs of unequal disks with random inertia factors (so k = 1 + mu_m (R1^2/I1 + R2^2/I2)
+  // varies): the rule slides iff the sticking impulse for beta0 would exceed mu J_n, i.e. iff
+  // 1 + beta0 > mu (1 + e) k |g_n| / |g_t|, with k computed here from the bodies. Cases within
+  // 1e-9 of the boundary are skipped (round-off may take either side).
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int sliding = 0, sticking = 0;
+  for (int i = 0; i < 2000; ++i) {
+    RandomPair p = random_pair(rng);
+    const CollisionRule rule{u(rng), 0.05 + u(rng), 2.0 * u(rng) - 1.0};
+    const Vec2 g0 = contact_velocity(p.b1, p.b2, p.n);
+    const double gn = std::abs(g0.dot(p.n)), gt = std::abs(g0.dot(perp(p.n)));
+    const double mu_m = 1.0 / (p.b1.inv_mass + p.b2.inv_mass);
+    const double k = 1.0 + mu_m * (p.b1.radius * p.b1.radius * p.b1.inv_inertia +
+                                   p.b2.radius * p.b2.radius * p.b2.inv_inertia);
+    const double lhs = (1.0 + rule.tangential_restitution) * gt;
+    const double rhs = rule.friction * (1.0 + rule.restitution) * k * gn;
+    if (std::abs(lhs - rhs) <= 1e-9 * (lhs + rhs)) continue;
+    const CollisionResult res = collide(rule, p.n, p.b1, p.b2);
+    EXPECT_EQ(res.sliding, lhs > rhs) << "case " << i;
+    (lhs > rhs ? sliding : sticking)++;
+  }
+  EXPECT_GT(sliding, 200);
+  EXPECT_GT(sticking, 200);
+}
+
 TEST(CollisionRule, SlidingRegimeAtTheCoulombLimit) {
   // Mostly tangential contact velocity and small mu: sliding, |J_t| = mu J_n (1e-12 relative),
   // J_t opposing g_t, and the tangential contact velocity keeps its sign (it is only slowed).

@@ -533,6 +533,34 @@ TEST(EdmdEngine, WakeCascadeGoesUpNotDown) {
   }
 }
 
+// A kick is an impulse at the centre: each disk's velocity changes by J / m, its own mass (an
+// original and an added disk of r = 0.4, in flight and asleep on the floor), its spin not at all,
+// and a disk given no impulse keeps its velocity bit for bit.
+TEST(EdmdEngine, ImpulsesChangeEachVelocityByJOverItsOwnMass) {
+  Scene s = box_scene(2.0, 2.0);
+  add_disk(s, kRo, Vec2(0.3, 1.0), Vec2(0.2, 0.1), 3.0);          // in flight, spinning
+  add_disk(s, 0.4 * kRo, Vec2(0.9, 1.2), Vec2(-0.1, 0.0), -5.0);  // in flight, added size
+  add_disk(s, 0.4 * kRo, Vec2(1.5, 0.4 * kRo));                   // on the floor
+  add_disk(s, kRo, Vec2(1.2, 1.5), Vec2(0.05, 0.0));              // no impulse
+  EdmdEngine eng(s, validating());
+  eng.advance(0.1);
+  ASSERT_TRUE(eng.asleep(2));
+  std::vector<DiskState> before;
+  for (int k = 0; k < 4; ++k) before.push_back(eng.state(k));
+  const std::vector<Vec2> j = {Vec2(3e-5, -1e-5), Vec2(-2e-5, 4e-5), Vec2(1e-5, 2e-5),
+                               Vec2::Zero()};
+  eng.apply_impulses(j);
+  for (int k = 0; k < 4; ++k) {
+    const DiskState after = eng.state(k);
+    const Vec2 expected = before[k].velocity + j[k] / s.disks[k].mass;
+    EXPECT_NEAR((after.velocity - expected).norm(), 0.0, 1e-15) << "disk " << k;
+    EXPECT_EQ(after.omega, before[k].omega) << "disk " << k;
+    EXPECT_EQ(after.position, before[k].position) << "disk " << k;
+  }
+  EXPECT_EQ(eng.state(3).velocity, before[3].velocity);
+  EXPECT_FALSE(eng.asleep(2));  // kicked awake
+}
+
 // A fast disk hitting a sleeper wakes it: momentum goes into the sleeper.
 TEST(EdmdEngine, FastImpactWakesSleeper) {
   Scene s = box_scene(2.0, 2.0);

@@ -187,8 +187,10 @@ TEST(DiskSegment, FootOutsideTheSegmentIsNever) {
   EXPECT_EQ(disk_segment_time(Vec2(1.05, 0.5), Vec2::Zero(), kGravity, r, kFloor), kNever);
   // Thrown sideways: above the segment at t = 0, beyond its end at the time of contact.
   EXPECT_EQ(disk_segment_time(Vec2(0.9, 0.5), Vec2(2.0, 0.0), kGravity, r, kFloor), kNever);
-  // The same throw, slower, lands inside: x = 0.9 + 0.3 t < 1 at t ~ 0.30.
-  EXPECT_LT(disk_segment_time(Vec2(0.9, 0.5), Vec2(0.3, 0.0), kGravity, r, kFloor), 1.0);
+  // The same throw, slower, lands inside: it falls 0.5 - r in sqrt(2 (0.5 - r) / g) = 0.298 s,
+  // at x = 0.9 + 0.3 t = 0.989 < 1.
+  EXPECT_NEAR(disk_segment_time(Vec2(0.9, 0.5), Vec2(0.3, 0.0), kGravity, r, kFloor),
+              std::sqrt(2.0 * (0.5 - r) / kG), 1e-14);
 }
 
 TEST(DiskSegment, FromBelowTheLineHitsTheUnderside) {
