@@ -35,7 +35,10 @@
 //
 // Per collision the same theory says dT/dtau = -(1 - e^2) T / 2 (tau: collisions per disk), so
 // T_tau = T0 exp(-(1 - e^2) tau / 2) whatever the collision frequency: T/T_tau tests the loss per
-// collision alone (velocity statistics), T/T_Haff also Enskog's frequency.
+// collision alone (velocity statistics), T/T_Haff also Enskog's frequency. Both are asserted
+// within the threshold up to must_agree: a restitution of 0.904 for 0.9 would put T/T_tau 8 %
+// off by 19 collisions per disk, whatever Enskog's factor. (Not tighter: in the fast subset
+// T/T_tau reaches 1.028 at 1 + t/t0 = 2.5, where the shear modes have begun, F/F(0) = 1.6.)
 //
 // Protocol: side^2 disks on a square lattice with Gaussian velocities, equilibrated elastically
 // for 100 collisions per disk, then a new engine with restitution e from that state; t = 0 there.
@@ -114,6 +117,7 @@ struct CaseResult {
   double e = 0.0, phi = 0.0;
   std::vector<Sample> samples;
   double end_scaled = -1.0;  // 1 + t/t0 where agreement ended (-1: never)
+  double end_per_collision = -1.0;  // 1 + t/t0 where |T/T_tau - 1| first exceeded the threshold
   double end_tau = 0.0;
   int shear = -1;    // index of the first sample with F/F(0) > 2
   int cluster = -1;  // index of the first sample with D/D(0) > 2
@@ -162,6 +166,8 @@ CaseResult run_case(const Options& o, double e, double phi) {
     const double by_collisions = t_initial * std::exp(-0.5 * (1.0 - e * e) * tau);
     r.samples.push_back({s, tau, temperature / haff, temperature / by_collisions, flow / flow0,
                          density / density0});
+    if (r.end_per_collision < 0 && std::abs(temperature / by_collisions - 1.0) > o.threshold)
+      r.end_per_collision = s;
     if (r.end_scaled < 0 && std::abs(temperature / haff - 1.0) > o.threshold) {
       r.end_scaled = s;
       r.end_tau = r.samples.back().tau;
@@ -177,6 +183,11 @@ CaseResult run_case(const Options& o, double e, double phi) {
   if (r.end_scaled > 0 && r.end_scaled <= o.must_agree) {
     r.ok = false;
     r.why = "agreement ended before 1 + t/t0 = " + std::to_string(o.must_agree);
+  }
+  if (r.end_per_collision > 0 && r.end_per_collision <= o.must_agree) {
+    r.ok = false;
+    r.why += " T/T_tau (the loss per collision) left the threshold at 1 + t/t0 = " +
+             std::to_string(r.end_per_collision);
   }
   if (r.elastic_tc > 1e-4 * r.collisions) {
     r.ok = false;
@@ -282,8 +293,8 @@ int main(int argc, char** argv) {
     all_ok = all_ok && r.ok;
   }
   std::printf(
-      "\ntolerance: agreement within %.0f%% must hold beyond 1 + t/t0 = %g (T/T0 = %.3g); "
-      "TC-elastic collisions < 1e-4 of all\n",
+      "\ntolerance: agreement within %.0f%% (T/T_Haff and T/T_tau) must hold beyond 1 + t/t0 = %g "
+      "(T/T0 = %.3g); TC-elastic collisions < 1e-4 of all\n",
       100 * o.threshold, o.must_agree, 1.0 / (o.must_agree * o.must_agree));
   std::printf("%s\n", all_ok ? "gas_haff: PASS" : "gas_haff: FAIL");
   return all_ok ? 0 : 1;
