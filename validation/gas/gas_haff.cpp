@@ -116,7 +116,7 @@ void coarse_grained(const Scene& s, const Engine& engine, double* flow, double* 
 struct CaseResult {
   double e = 0.0, phi = 0.0;
   std::vector<Sample> samples;
-  double end_scaled = -1.0;  // 1 + t/t0 where agreement ended (-1: never)
+  double end_scaled = -1.0;         // 1 + t/t0 where agreement ended (-1: never)
   double end_per_collision = -1.0;  // 1 + t/t0 where |T/T_tau - 1| first exceeded the threshold
   double end_tau = 0.0;
   int shear = -1;    // index of the first sample with F/F(0) > 2
