@@ -34,6 +34,7 @@ class StagedEngine final : public Engine {
   void apply_impulses(const std::vector<Vec2>& j) override {
     ASSERT_EQ(j.size(), at_.size());
     ++kicks;
+    kicked.push_back({t_, j});
   }
   void place_disk(int id, const Vec2& p) override {
     at_[id] = p;
@@ -56,6 +57,7 @@ class StagedEngine final : public Engine {
   std::multimap<double, int> exits_;
   std::vector<int> placed, removed;
   int kicks = 0;
+  std::vector<std::pair<double, std::vector<Vec2>>> kicked;  // (time, impulses) of each kick
 
  private:
   std::vector<Vec2> at_;
@@ -137,6 +139,60 @@ TEST(ClogRule, AnExitRestartsTheClock) {
   EXPECT_DOUBLE_EQ(rec.arches[0].time, 8.0);  // 3 s + 5 s
   // The exited disk was re-injected first, then the arch.
   EXPECT_EQ(engine.placed, (std::vector<int>{9, 0, 1, 2}));
+}
+
+// Kick k comes at t0 + k kick_period (none at the opening, none at the end) and hands the engine
+// the experiment's own draw for k, every disk's impulse.
+TEST(ClogRule, KickKComesAtItsTimeWithItsOwnImpulses) {
+  Experiment ex(ten_disks(), 7);
+  StagedEngine engine(staged_positions(ex.settings().silo));
+  Recorder rec;
+  ex.run(engine, 1.0, rec);
+  ASSERT_EQ(engine.kicked.size(), 9u);  // 0.1 ... 0.9 s
+  for (std::size_t k = 1; k <= engine.kicked.size(); ++k) {
+    EXPECT_DOUBLE_EQ(engine.kicked[k - 1].first, k * 0.1) << "kick " << k;
+    EXPECT_EQ(engine.kicked[k - 1].second, ex.kick_impulses(static_cast<long>(k))) << "kick " << k;
+  }
+  EXPECT_NE(ex.kick_impulses(1), ex.kick_impulses(2));  // a new draw each time
+}
+
+// An exit at the very instant the clock reads clog_time comes first and cancels that check: the
+// arch stays until the next one, 5 s after the exit.
+TEST(ClogRule, AnExitAtTheDeadlineCancelsThatCheck) {
+  Experiment ex(ten_disks(), 1);
+  StagedEngine engine(staged_positions(ex.settings().silo));
+  engine.exits_.insert({5.0, 9});
+  Recorder rec;
+  ex.run(engine, 12.0, rec);
+  ASSERT_EQ(rec.exits.size(), 1u);
+  ASSERT_EQ(rec.arches.size(), 1u);
+  EXPECT_DOUBLE_EQ(rec.arches[0].time, 10.0);
+  EXPECT_EQ(rec.arches[0].disks, (std::vector<int>{0, 1, 2}));
+}
+
+// Exits are counted by species (ids from N_o on are added disks: 6 ... 9 of 10 at chi = 0.4),
+// and so are the added disks of removed arches (none in this arch of originals).
+TEST(ClogRule, ExitsAreCountedBySpecies) {
+  ExperimentSettings s = ten_disks();
+  s.mixing_ratio = 0.4;
+  Experiment ex(s, 1);
+  StagedEngine engine(staged_positions(s.silo));
+  engine.exits_.insert({1.0, 9});
+  engine.exits_.insert({2.0, 5});
+  engine.exits_.insert({3.0, 8});
+  Recorder rec;
+  const ExperimentResult res = ex.run(engine, 10.0, rec);
+  EXPECT_EQ(res.exits_added, 2);
+  EXPECT_EQ(res.exits_original, 1);
+  ASSERT_EQ(rec.exits.size(), 3u);
+  EXPECT_EQ(rec.exits[0].species, Species::kAdded);
+  EXPECT_EQ(rec.exits[1].species, Species::kOriginal);
+  EXPECT_EQ(rec.exits[2].species, Species::kAdded);
+  ASSERT_EQ(rec.arches.size(), 1u);
+  EXPECT_DOUBLE_EQ(rec.arches[0].time, 8.0);  // 3 s + 5 s
+  EXPECT_EQ(res.arches_removed, 1);
+  EXPECT_EQ(res.added_in_arches, 0);
+  EXPECT_DOUBLE_EQ(res.duration, 10.0);
 }
 
 TEST(ClogRule, ShorterClogTimeGivesMoreChecks) {
