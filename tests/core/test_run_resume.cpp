@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -318,6 +320,33 @@ TEST(RunOutput, AFailedReplacementLeavesNoTemporaryFile) {
   write_file_atomically(dir / "plain.csv", "a,b\n");  // and an ordinary one is written
   EXPECT_EQ(test_support::slurp(dir / "plain.csv"), "a,b\n");
   EXPECT_FALSE(fs::exists(dir / "plain.csv.tmp"));
+  fs::remove_all(dir);
+}
+
+// egress.csv holds each exit time as the shortest text that reads back to the same double: times
+// one ulp apart stay distinct, and none is rounded (each line read back with strtod).
+TEST(RunOutput, ExitTimesReadBackToTheSameDoubles) {
+  const fs::path dir = fs::temp_directory_path() / "clogsim_exit_times";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Experiment ex(ExperimentSettings{}, 1);
+  const double third = 1.0 / 3.0;
+  const std::vector<double> times = {third, std::nextafter(third, 1.0), 149.99999999999997,
+                                     1e-300, 0.1 + 0.2};
+  {
+    RunWriter w(dir, ex, [] { return nlohmann::json::object(); });
+    for (std::size_t k = 0; k < times.size(); ++k)
+      w.on_exit({times[k], static_cast<int>(k), Species::kOriginal});
+  }
+  std::istringstream in(test_support::slurp(dir / "egress.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,id,species");
+  for (const double t : times) {
+    ASSERT_TRUE(std::getline(in, line));
+    EXPECT_EQ(std::strtod(line.substr(0, line.find(',')).c_str(), nullptr), t) << line;
+  }
+  EXPECT_FALSE(std::getline(in, line)) << "one line per exit";
   fs::remove_all(dir);
 }
 
