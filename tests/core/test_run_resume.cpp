@@ -331,8 +331,8 @@ TEST(RunOutput, ExitTimesReadBackToTheSameDoubles) {
   fs::create_directories(dir);
   const Experiment ex(ExperimentSettings{}, 1);
   const double third = 1.0 / 3.0;
-  const std::vector<double> times = {third, std::nextafter(third, 1.0), 149.99999999999997,
-                                     1e-300, 0.1 + 0.2};
+  const std::vector<double> times = {third, std::nextafter(third, 1.0), 149.99999999999997, 1e-300,
+                                     0.1 + 0.2};
   {
     RunWriter w(dir, ex, [] { return nlohmann::json::object(); });
     for (std::size_t k = 0; k < times.size(); ++k)
