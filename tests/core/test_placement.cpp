@@ -83,6 +83,17 @@ TEST(Reinjection, ManyPlacementsNeverOverlapAndStayInside) {
     ASSERT_GE(min_wall_gap(s.silo, at[id], r[id], false), 0.0) << id;
     ASSERT_LE(at[id].y() + r[id], s.silo.total_height) << id;
     ASSERT_GT(at[id].y(), 0.0);
+    // It rests the gap (1e-4 m) above what it landed on: 0.1 % less lower it touches nothing,
+    // 0.1 % more it overlaps a disk or a wall.
+    auto clearance = [&](double drop) {
+      const Vec2 p = at[id] - Vec2(0.0, drop);
+      double c = min_wall_gap(s.silo, p, r[id], false);
+      for (std::size_t j = 0; j < at.size(); ++j)
+        if (static_cast<int>(j) != id) c = std::min(c, (p - at[j]).norm() - r[id] - r[j]);
+      return c;
+    };
+    EXPECT_GE(clearance(0.999e-4), 0.0) << id;
+    EXPECT_LT(clearance(1.001e-4), 0.0) << id;
   }
 }
 
