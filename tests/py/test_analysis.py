@@ -478,6 +478,35 @@ class EnergyDriftTest(unittest.TestCase):
             self.assertIn("no trajectory.xyz", res.stderr)
 
 
+class EnergyDriftOfRealRunsTest(unittest.TestCase):
+    """energy_drift.py on real runs of both engines (60 disks at r = 0.4, chi = 0.4, 0.5 s of
+    settling, 1 s of flow, frames every 5 ms; 2 s of wall time in Release): the event-driven
+    packing gains no energy between the protocol's actions beyond a lift's budget, and Box2D's
+    does (measured: in 155 quiet stretches, no rise against about half of them), which shows the
+    check sees a gain where there is one."""
+
+    def test_edmd_passes_and_box2d_fails(self):
+        binary = os.environ["CLOGSIM_TEST_BINARY"]
+        with tempfile.TemporaryDirectory() as d:
+            for engine in ("edmd", "box2d"):
+                res = subprocess.run(
+                    [binary, "run", "--engine", engine, "--chi", "0.4", "--duration", "1",
+                     "--seed", "4", "--frames", "0.005", "--set", "experiment.settle_time=0.5",
+                     "--set", "experiment.n_disks=60", "--out", os.path.join(d, engine), "-q"],
+                    capture_output=True, text=True, timeout=1200)
+                self.assertEqual(res.returncode, 0, res.stderr)
+            res = run_tool(ENERGY_DRIFT, os.path.join(d, "edmd"))
+            self.assertEqual(res.returncode, 0, res.stdout + res.stderr)
+            row = [line for line in res.stdout.splitlines() if "| edmd |" in line][0]
+            cells = [c.strip() for c in row.strip("|").split("|")]
+            self.assertGreater(int(cells[2]), 100)  # quiet stretches checked
+            # no rise beyond one lift's budget for an original disk, m (2 lift_speed)^2 / 2
+            self.assertLessEqual(float(cells[4]), 0.5 * math.pi * 0.065 ** 2 * (2e-3) ** 2, row)
+            res = run_tool(ENERGY_DRIFT, os.path.join(d, "box2d"))
+            self.assertEqual(res.returncode, 1, res.stdout + res.stderr)
+            self.assertIn("FAILS", res.stdout)
+
+
 class DrawInputTest(unittest.TestCase):
     """`clogsim snapshot` and `clogsim movie` (tools/py) on bad options and damaged run folders:
     a one-line message and exit status 2, never a traceback, and nothing drawn (the PNG of a
