@@ -50,6 +50,39 @@ void check_gas(const Scene& s, double t_end, bool validate) {
   }
 }
 
+// A predicted collision whose partner changed course in between is stale: dropped when it comes
+// up, never executed. A (moving right) is due to hit B at t = 0.806 s; at 0.4 s C comes down onto
+// B head-on and sends it down out of A's path (equal masses, elastic, smooth: they exchange
+// velocities). Large cells keep A from crossing one, and so from being predicted again, before
+// its stale event comes up.
+TEST(EdmdPeriodic, AStaleCollisionIsDroppedNotExecuted) {
+  Scene s;
+  s.gravity = Vec2::Zero();
+  s.material.restitution = 1.0;
+  s.material.friction = 0.0;
+  s.periodic = Vec2(10.0, 10.0);
+  const double r = 0.1;
+  test::add_disk(s, r, Vec2(0.5, 4.95), Vec2(1.0, 0.0));  // A
+  test::add_disk(s, r, Vec2(1.5, 5.0));                   // B
+  test::add_disk(s, r, Vec2(1.5, 5.6), Vec2(0.0, -1.0));  // C
+  EdmdSettings set;
+  set.tc = 0.0;
+  set.validate = true;
+  set.cell_factor = 10.0;  // cells of 2 m: A stays in its cell until t = 1.5 s
+  EdmdEngine eng(s, set);
+  eng.advance(1.2);
+  const auto c = eng.counters();
+  EXPECT_EQ(c["events"]["disk-disk"].get<long long>(), 1);  // B and C, at 0.4 s
+  EXPECT_EQ(c["stale"].get<long long>(), 1);                // A's event with B
+  EXPECT_EQ(c["rejected"].get<long long>(), 0);
+  EXPECT_EQ(eng.state(0).velocity, Vec2(1.0, 0.0));
+  EXPECT_NEAR((eng.state(1).velocity - Vec2(0.0, -1.0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(eng.state(2).velocity.norm(), 0.0, 1e-15);
+  EXPECT_NEAR((eng.state(0).position - Vec2(1.7, 4.95)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((eng.state(1).position - Vec2(1.5, 4.2)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((eng.state(2).position - Vec2(1.5, 5.2)).norm(), 0.0, 1e-12);
+}
+
 TEST(EdmdPeriodic, DiluteElasticGasValidated) {
   check_gas(gas(10, 0.3, 0.065, 1), 5.0, true);
 }
