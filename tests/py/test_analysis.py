@@ -1006,6 +1006,28 @@ class CrosscheckTest(unittest.TestCase):
             self.assertTrue(os.path.isfile(
                 os.path.join(self.dir, "figures", f"crosscheck_arch_angles.{ext}")))
 
+    def test_what_ends_the_clogs_side_by_side(self):
+        # box2d: exits at 0.5 and 1 s, then removals at 6 and 11 s with no exit after either (the
+        # first failed, the last is neither). edmd: the clog from 1 to 3 s broken by an exit, a
+        # removal at 8.5 s that lets 2 originals out (9.0, 9.2 s), then a clog still running at
+        # the 12 s end (censored). Clogs of 1 s that ended: 2 by the rule / 1 of 2 by an exit.
+        rows = [write_run(self.dir, "box2d", 0.4, 0.0, 0, 1.0, 1.0, 2, 0.0, duration=12.0,
+                          exits=[(0.5, "original"), (1.0, "original")]),
+                write_run(self.dir, "edmd", 0.4, 0.0, 0, 1.0, 1.0, 1, 0.0, duration=12.0,
+                          exits=[(t, "original") for t in (0.5, 1.0, 3.0, 3.5, 9.0, 9.2)])]
+        write_results(self.dir, rows)
+        res = run_tool(CROSSCHECK, "--report-only", "--out", self.dir)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        text = self.report()
+        self.assertIn("## What ends the clogs", text)
+        for row in ("| 0.4 | 0 | clogs >= 1 s broken by the kicks (pooled) | 0 of 2 | 1 of 2 | |",
+                    "| 0.4 | 0 | share of the clogs >= 1 s broken by the kicks | 0.000 | 0.500 | 1 |",
+                    "| 0.4 | 0 | removals letting originals out, per run | 0.000 | 1.000 | 1 |",
+                    "| 0.4 | 0 | removals failing to (the next came first), per run | 1.000 | "
+                    "0.000 | 1 |",
+                    "| 0.4 | 0 | originals out per removal that let them out | - | 2.000 | - |"):
+            self.assertIn(row, text)
+
     def test_with_adds_another_sweep_if_it_is_the_same_experiment(self):
         other = os.path.join(self.dir, "other")
         os.makedirs(other)

@@ -25,9 +25,10 @@
    (The gaps of one run are not independent, clogs come in bursts, so the KS p-value is
    optimistic; with thousands of gaps it also flags small differences. It is part of the
    verdict because the survival function is one of the paper's results.) Then the paper's
-   headline numbers beside ours, and the removed arches side by side (crosscheck_arches.py:
-   disks per arch, the largest branch-vector angle, weak arches;
-   DIR/figures/crosscheck_arch_angles.{png,svg}).
+   headline numbers beside ours, what ends the clogs (crosscheck_clogs.py: the share of clogs
+   of 1 s the kicks break, the removals that let originals out and how many leave per removal),
+   and the removed arches side by side (crosscheck_arches.py: disks per arch, the largest
+   branch-vector angle, weak arches; DIR/figures/crosscheck_arch_angles.{png,svg}).
 3. --with SWEEP_DIR adds the finished runs of another sweep folder to the report (for example
    the event-driven realizations of a sweep of its own, which take hours each): refused unless
    its sweep.ini has the same settings but the engines' own, every seed is the same for the
@@ -51,6 +52,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import clogsim_data as cd  # noqa: E402
 import crosscheck_arches  # noqa: E402
+import crosscheck_clogs  # noqa: E402
 
 ALPHA_MW = 0.01
 ALPHA_KS = 0.01
@@ -519,6 +521,7 @@ def write_report(out_dir, engines, resamples, seed, with_dirs=()):
               "*P(dt >= tau) of the gaps between exits of original disks, pooled over "
               "realizations, both engines overlaid, one panel per configuration* "
               "([SVG](figures/crosscheck_survival.svg))", ""]
+    lines += crosscheck_clogs.section(runs, engines, configs, mann_whitney)
     arch_lines, arch_results = crosscheck_arches.section(runs, engines, configs)
     lines += arch_lines
     arch_figs = crosscheck_arches.figure(arch_results, engines, figures_dir, ENGINE_COLOURS,
