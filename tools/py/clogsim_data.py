@@ -377,6 +377,13 @@ def long_clogs(folder: str, at_least: float = 1.0):
     return len(long), long.count("exit")
 
 
+def broken_share(folder: str, at_least: float = 1.0) -> float:
+    """The share of a run's ended clogs of at least `at_least` s that an exit ended, under the
+    kicks (long_clogs); nan without any."""
+    long, broke = long_clogs(folder, at_least)
+    return broke / long if long else math.nan
+
+
 def removal_outcomes(folder: str, species=None):
     """(released, failed, exits per release) of the arch removals of one run (removal_times),
     counting the exits of `species` ("original", "added", or None for either) between each

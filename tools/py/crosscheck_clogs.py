@@ -21,8 +21,7 @@ import clogsim_data as cd
 
 # (label, per-run function of a run folder)
 FIGURES = [
-    ("share of the clogs >= 1 s broken by the kicks",
-     lambda f: (lambda n, k: k / n if n else math.nan)(*cd.long_clogs(f))),
+    ("share of the clogs >= 1 s broken by the kicks", cd.broken_share),
     ("removals letting originals out, per run", lambda f: cd.removal_outcomes(f, "original")[0]),
     ("removals failing to (the next came first), per run",
      lambda f: cd.removal_outcomes(f, "original")[1]),

@@ -8,6 +8,7 @@ originals per release are the avalanche after a removal. Every exit after the fi
 between two removals, so the product of the released removals and the originals per release,
 over the duration, is nearly Q_tilde on any engine: it is printed as a check of the bookkeeping.
 usage: /usr/bin/python3 avalanches.py DIR [DIR ...]"""
+import math
 import os
 import statistics as st
 import sys
@@ -36,7 +37,7 @@ def main(argv):
                 duration = st.median(float(cd.read_summary(x.folder).get("duration", 150.0))
                                      for x in cell)
                 released = st.median(o[0] for o in outcomes)
-                releases = [o[2] for o in outcomes if o[2] == o[2]]  # (nan: none released)
+                releases = [o[2] for o in outcomes if not math.isnan(o[2])]  # nan: none released
                 per = st.median(releases) if releases else float("nan")
                 print(f"| {os.path.basename(os.path.normpath(folder))} | {engine} | "
                       f"{'-' if chi == 0 else f'{r:g}'} | {chi:g} | {len(cell)} | "

@@ -40,7 +40,7 @@ FIGURES = [  # (name, unit, per-run function)
     ("flowing rate", "1/s", lambda run: cd.flowing_rate(run.folder)),
     ("clogged share", "", lambda run: clogged_share(run)),
     ("clogs >= 1 s per run", "", lambda run: cd.long_clogs(run.folder)[0]),
-    ("of them broken by the kicks", "", lambda run: broken_share(run)),
+    ("of them broken by the kicks", "", lambda run: cd.broken_share(run.folder)),
     ("arches removed per run", "", lambda run: run.arches_removed),
     ("of them let originals out", "",
      lambda run: cd.removal_outcomes(run.folder, "original")[0]),
@@ -57,11 +57,6 @@ FIGURES = [  # (name, unit, per-run function)
 def clogged_share(run):
     duration = float(cd.read_summary(run.folder)["duration"])
     return sum(n for n, _ in cd.clog_intervals(run.folder) if n >= 1.0) / duration
-
-
-def broken_share(run):
-    long, broke = cd.long_clogs(run.folder)
-    return broke / long if long else math.nan
 
 
 def runs_of(folder, engine, chi):
