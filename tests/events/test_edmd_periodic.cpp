@@ -9,12 +9,18 @@
 namespace clogsim {
 namespace {
 
-Scene gas(int side, double spacing, double r, unsigned seed) {
+// A periodic box of side l without gravity, walls or disks, for elastic smooth disks.
+Scene elastic_box(double l) {
   Scene s;
   s.gravity = Vec2::Zero();
   s.material.restitution = 1.0;
   s.material.friction = 0.0;
-  s.periodic = Vec2(side * spacing, side * spacing);
+  s.periodic = Vec2(l, l);
+  return s;
+}
+
+Scene gas(int side, double spacing, double r, unsigned seed) {
+  Scene s = elastic_box(side * spacing);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
   for (int i = 0; i < side; ++i)
@@ -56,11 +62,7 @@ void check_gas(const Scene& s, double t_end, bool validate) {
 // velocities). Large cells keep A from crossing one, and so from being predicted again, before
 // its stale event comes up.
 TEST(EdmdPeriodic, AStaleCollisionIsDroppedNotExecuted) {
-  Scene s;
-  s.gravity = Vec2::Zero();
-  s.material.restitution = 1.0;
-  s.material.friction = 0.0;
-  s.periodic = Vec2(10.0, 10.0);
+  Scene s = elastic_box(10.0);
   const double r = 0.1;
   test::add_disk(s, r, Vec2(0.5, 4.95), Vec2(1.0, 0.0));  // A
   test::add_disk(s, r, Vec2(1.5, 5.0));                   // B
@@ -96,11 +98,7 @@ TEST(EdmdPeriodic, DenseElasticGas) {
 // they meet at distance 2 r and reverse (e = 1): J_0 = -2 m u along x, r_01 = -2 r along x, so
 // r_01 . J_0 = 4 m u r. The kinetic energy is constant: its integral over [0, T] is m u^2 T.
 TEST(EdmdPeriodic, VirialAndKineticIntegralOfOneCollision) {
-  Scene s;
-  s.gravity = Vec2::Zero();
-  s.material.restitution = 1.0;
-  s.material.friction = 0.0;
-  s.periodic = Vec2(10.0, 10.0);
+  Scene s = elastic_box(10.0);
   const double r = 0.1, u = 0.5;
   test::add_disk(s, r, Vec2(1.0, 5.0), Vec2(u, 0.0));
   test::add_disk(s, r, Vec2(2.0, 5.0), Vec2(-u, 0.0));

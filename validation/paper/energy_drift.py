@@ -32,12 +32,8 @@ ROUND_OFF = 1e-12  # relative to |E|
 NEAR = 1e-9  # [s] an action this close to a stretch counts as in it
 
 
-def setting(run, key, default):
-    return run.setting(key, default)
-
-
 def masses(run, frame):
-    density = setting(run, "experiment.areal_density", 1.0)
+    density = run.setting("experiment.areal_density", 1.0)
     return [density * math.pi * r * r for r in frame.radius]
 
 
@@ -52,11 +48,11 @@ def energy(frame, m, g):
 
 def mean_kick_input(run, m):
     """The energy one kick puts into disks at rest, on average [J]."""
-    j2 = setting(run, "experiment.kick_max_impulse", 5e-5) ** 2 / 3.0
+    j2 = run.setting("experiment.kick_max_impulse", 5e-5) ** 2 / 3.0
     glob = str(run.config.get("experiment.global_kick", "true")).lower() == "true"
     by_velocity = str(run.config.get("experiment.global_kick_velocity", "false")).lower() == "true"
-    m_o = (setting(run, "experiment.areal_density", 1.0) * math.pi
-           * setting(run, "experiment.original_radius", 0.065) ** 2)
+    m_o = (run.setting("experiment.areal_density", 1.0) * math.pi
+           * run.setting("experiment.original_radius", 0.065) ** 2)
     total = 0.0
     for mi in m:
         scale = (mi / m_o) ** 2 if by_velocity else 1.0
@@ -71,8 +67,8 @@ def check(path):
     if len(frames) < 2:
         raise trajectory.TrajectoryError(f"{path}: fewer than two trajectory frames "
                                          "(run it with --frames DT)")
-    period = setting(run, "experiment.kick_period", 0.1)
-    g = setting(run, "experiment.gravity", 9.8)
+    period = run.setting("experiment.kick_period", 0.1)
+    g = run.setting("experiment.gravity", 9.8)
     actions = sorted([t for t, _, _ in run.exits] + [float(a["time"]) for a in run.arches])
     m = masses(run, frames[0])
     e_prev = energy(frames[0], m, g)
