@@ -33,7 +33,6 @@ class StagedEngine final : public Engine {
   }
   void apply_impulses(const std::vector<Vec2>& j) override {
     ASSERT_EQ(j.size(), at_.size());
-    ++kicks;
     kicked.push_back({t_, j});
   }
   void place_disk(int id, const Vec2& p) override {
@@ -56,7 +55,6 @@ class StagedEngine final : public Engine {
 
   std::multimap<double, int> exits_;
   std::vector<int> placed, removed;
-  int kicks = 0;
   std::vector<std::pair<double, std::vector<Vec2>>> kicked;  // (time, impulses) of each kick
 
  private:
@@ -106,8 +104,8 @@ TEST(ClogRule, ArchIsRemovedAfterFiveSecondsAndTheClockRestarts) {
   EXPECT_EQ(res.arches_not_found, 1);
   EXPECT_EQ(engine.removed, (std::vector<int>{SiloShape::kLid}));
   for (int id : {0, 1, 2}) EXPECT_GT(engine.state(id).position.y(), 1.0);
-  EXPECT_GE(engine.kicks, 119);
-  EXPECT_LE(engine.kicks, 120);
+  EXPECT_GE(engine.kicked.size(), 119u);
+  EXPECT_LE(engine.kicked.size(), 120u);
   EXPECT_DOUBLE_EQ(res.duration, 12.0);
 }
 
@@ -292,7 +290,7 @@ TEST(ClogRule, AStopDuringAnAdvanceEndsTheRunWhereTheEngineStopped) {
   EXPECT_TRUE(res.interrupted);
   EXPECT_DOUBLE_EQ(res.duration, 4.95);
   EXPECT_TRUE(rec.arches.empty());
-  EXPECT_EQ(engine.kicks, 49);
+  EXPECT_EQ(engine.kicked.size(), 49u);
 }
 
 // ... and during the settling of the deposit.
@@ -309,7 +307,7 @@ TEST(ClogRule, AStopDuringTheSettlingEndsTheRun) {
   EXPECT_TRUE(res.interrupted);
   EXPECT_EQ(res.duration, 0.0);
   EXPECT_TRUE(engine.removed.empty());  // the lid was never opened
-  EXPECT_EQ(engine.kicks, 0);
+  EXPECT_EQ(engine.kicked.size(), 0u);
 }
 
 }  // namespace
